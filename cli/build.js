@@ -1,5 +1,5 @@
 // `diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N]
-//   [--curvature taubin|quadric] [--no-simplify] [--neighbours 8|24] [--raw] [--json]`
+//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--json]`
 // Writes the packed 13-byte encoding, or with --raw the 62-byte records (docs/FORMAT.md).
 import { writeFile } from 'node:fs/promises';
 import path from 'node:path';
@@ -8,7 +8,7 @@ import { callCore } from './core_node.js';
 import { UsageError, readInput, parseNumber } from './args.js';
 
 export const buildUsage =
-  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--neighbours 8|24] [--raw] [--json]';
+  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--json]';
 
 export async function buildCommand(argv) {
   const { values, positionals } = parseArgs({
@@ -21,6 +21,7 @@ export async function buildCommand(argv) {
       grid: { type: 'string' },
       curvature: { type: 'string' },
       'no-simplify': { type: 'boolean', default: false },
+      fit: { type: 'boolean', default: false },
       neighbours: { type: 'string' },
       raw: { type: 'boolean', default: false },
       json: { type: 'boolean', default: false },
@@ -28,7 +29,7 @@ export async function buildCommand(argv) {
   });
   if (positionals.length !== 1) throw new UsageError(buildUsage);
   const model = positionals[0];
-  const options = { raw: values.raw, simplify: !values['no-simplify'] };
+  const options = { raw: values.raw, simplify: !values['no-simplify'], fit: values.fit };
   if (values.neighbours !== undefined) {
     if (!['8', '24'].includes(values.neighbours)) throw new UsageError(`--neighbours must be 8 or 24, got '${values.neighbours}'`);
     options.neighbours = Number(values.neighbours);

@@ -8,7 +8,7 @@ import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { nurbsSphereObj } from './nurbs_fixtures.js';
 import {
-  startServer, launchBrowser, openPage, waitLoaded, snapshot, foreground, buildDP, openFile, dropFile, models, dpHeader, fmt,
+  startServer, launchBrowser, openPage, waitLoaded, snapshot, foreground, buildDP, openFile, dropFile, models, dpHeader, fmt, DEFAULT_BUILD,
 } from './app_helpers.js';
 
 const SQUARE = 'v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n';
@@ -87,7 +87,7 @@ test('a dropped OBJ shows build progress by stage, then its DPs drawn', async ()
   assert.equal(s.dps, spot.dpCount);
   assert.equal(s.panes[0].primitives, spot.dpCount);
   const stages = new Set(s.progressLog.map(([stage]) => stage));
-  const want = ['parse', 'curvature', 'sizing', 'encode'].concat(spot.dpCount < spot.sampleCount ? ['simplify'] : []);
+  const want = ['parse', 'curvature', 'sizing', 'encode'].concat(spot.dpCount < spot.sampleCount ? ['simplify'] : [], DEFAULT_BUILD.fit ? ['fit'] : []);
   for (const st of want) assert.ok(stages.has(st), `stage ${st} reported (${[...stages]})`);
   assert.equal(await page.textContent('#message'), `spot.obj: ${fmt(spot.dpCount)} differential points from ${fmt(spot.sampleCount)} samples, ${(spotDP.length / 1024).toFixed(1)} KB (${(spotDP.length / spot.dpCount).toFixed(2)} bytes/DP)`);
   assert.equal(await page.isHidden('#status'), true);

@@ -24,9 +24,13 @@ function near(actual, want, what) {
   assert.ok(Math.abs(actual - want) <= tol, `${what}: ${actual} vs ${want}`);
 }
 
-test('the vectors cover both encodings and both source kinds', () => {
+test('the vectors cover both encodings, both source kinds and fitted parametric sizes', () => {
   const kinds = new Set(vectors.map((f) => { const { header } = expected(f); return `${header.encoding}/${header.source}`; }));
   assert.deepEqual([...kinds].sort(), ['packed/mesh', 'packed/parametric', 'raw/mesh', 'raw/parametric']);
+  const fitted = vectors.filter((f) => expected(f).header.flags === 1);
+  assert.deepEqual(fitted, ['teapot_grid4_fit_packed.dp']);
+  // its records carry sizes: some DPs shrunk below their eps/delta rectangles
+  assert.ok(expected(fitted[0]).points.some((p) => p.sized), 'a fitted DP with a stored size');
 });
 
 for (const file of vectors) {
@@ -53,6 +57,7 @@ for (const file of vectors) {
         for (let k = 0; k < 3; k++) near(dps[field][3 * i + k], p[key][k], `${key}[${k}] of DP ${i}`);
       }
       for (const key of ['ku', 'kv', 'a', 'b']) near(dps[key][i], p[key], `${key} of DP ${i}`);
+      assert.equal(dps.sized[i], p.sized ? 1 : 0, `sized of DP ${i}`);
       for (let k = 0; k < 3; k++) {
         assert.equal(dps.diffuse[3 * i + k], p.diffuse[k]);
         assert.equal(dps.specular[3 * i + k], p.specular[k]);

@@ -13,6 +13,7 @@ import { createPanel } from './app/panel.js';
 import { uploadScene, shareLink } from './app/share.js';
 import { decodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
+import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,
 } from './app/ui.js';
@@ -129,7 +130,10 @@ async function loadDP(reader, meta) {
         if (!meta.built) {
           // a .dp made elsewhere: show the parameters it was built with
           const b = { eps: Number(header.eps.toPrecision(6)), simplify: header.dpCount < header.sampleCount };
-          if (header.source === 'parametric') b.grid = header.grid;
+          if (header.source === 'parametric') {
+            b.grid = header.grid;
+            b.fit = (header.flags & FLAG_SIZED_RECORDS) !== 0; // only fitted parametric files store sizes
+          }
           panel?.setBuild(b);
         }
       },

@@ -7,6 +7,7 @@ models=../../../shared/models
 cli=../../bin/diffpoints.js
 node $cli build $models/teapot.bpt --grid 3 -o teapot_grid3_packed.dp >/dev/null
 node $cli build $models/teapot.bpt --grid 3 --raw -o teapot_grid3_raw.dp >/dev/null
+node $cli build $models/teapot.bpt --grid 4 --fit -o teapot_grid4_fit_packed.dp >/dev/null
 node $cli build $models/suzanne.obj -o suzanne_packed.dp >/dev/null
 node $cli build $models/suzanne.obj --no-simplify --raw -o suzanne_raw.dp >/dev/null
 for f in *.dp; do node $cli inspect "$f" --points > "${f%.dp}.jsonl"; done

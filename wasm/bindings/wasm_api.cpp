@@ -46,6 +46,7 @@ dp::BuildOptions options_from_js(const val& o) {
   if (o.hasOwnProperty("delta")) opt.delta = o["delta"].as<double>();
   if (o.hasOwnProperty("grid")) opt.grid = o["grid"].as<int>();
   if (o.hasOwnProperty("simplify")) opt.simplify = o["simplify"].as<bool>();
+  if (o.hasOwnProperty("fit")) opt.fit = o["fit"].as<bool>();
   if (o.hasOwnProperty("neighbours")) opt.neighbour_ring = o["neighbours"].as<int>() == 24 ? 2 : 1;
   if (o.hasOwnProperty("curvature"))
     opt.curvature = o["curvature"].as<std::string>() == "taubin" ? dp::CurvatureEstimator::Taubin
@@ -53,7 +54,7 @@ dp::BuildOptions options_from_js(const val& o) {
   return opt;
 }
 
-// build(bytes, name, options {eps, delta, grid, curvature, simplify, neighbours: 8|24, raw},
+// build(bytes, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw},
 //       progress(stage, done, total))
 //   → {ok, report (JSON text), file}
 val build(const std::string& bytes, const std::string& name, val options, val progress) {

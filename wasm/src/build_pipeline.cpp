@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "fit_extents.h"
 #include "input_error.h"
 #include "mesh_curvature.h"
 #include "parametric_sampling.h"
@@ -55,6 +56,19 @@ void keep_only(std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>&
   out.reserve(kept.size());
   for (uint32_t k : kept) out.push_back(dps[k]);
   dps.swap(out);
+}
+
+// fit_extents; a simplified build also drops the DPs it emptied (every piece has a deeper
+// cover elsewhere, so nothing is lost without them).
+void fit_and_drop(BuildResult& r, const std::vector<OrientedPoint>& pieces,
+                  const std::vector<OrientedPoint>& check, bool simplified) {
+  const FitReport fit = fit_extents(r.dps, pieces, check);
+  if (!simplified || fit.unused == 0) return;
+  std::vector<uint32_t> kept;
+  for (size_t i = 0; i < r.dps.size(); ++i)
+    if (fit.used[i]) kept.push_back(uint32_t(i));
+  keep_only(r.dps, kept);
+  r.fit_dropped = fit.unused;
 }
 
 SimplifyProgress simplify_progress(const ProgressFn& progress) {
@@ -111,6 +125,13 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
                                          simplify_progress(progress)));
     clock.lap("simplify");
   }
+  if (o.fit) {
+    // Pieces twice as fine as the grid, so every DP gets pieces of its own; checked on a
+    // lattice of three a cell.
+    fit_and_drop(r, dense_patch_samples(patches, 2 * o.grid), dense_patch_samples(patches, 3 * o.grid), o.simplify);
+    clock.lap("fit");
+    if (progress) progress("fit", r.dps.size(), r.dps.size());
+  }
   r.kind = SourceKind::Parametric;
   r.patches = patches.size();
   r.grid = o.grid;
@@ -162,6 +183,12 @@ void build_mesh(std::string_view bytes, const std::string& name, const BuildOpti
   if (o.simplify) {
     keep_only(r.dps, simplify_mesh(r.dps, mesh, kSimplifyShrink, simplify_progress(progress)));
     clock.lap("simplify");
+  }
+  if (o.fit) {
+    // Four pieces a triangle, checked on sixteen.
+    fit_and_drop(r, mesh_pieces(mesh, 2), mesh_pieces(mesh, 4), o.simplify);
+    clock.lap("fit");
+    if (progress) progress("fit", mesh.n_faces(), mesh.n_faces());
   }
   r.kind = SourceKind::Mesh;
 }

@@ -23,6 +23,7 @@ struct BuildOptions {
   CurvatureEstimator curvature = CurvatureEstimator::Quadric;
   bool simplify = true;           // §IV-C
   int neighbour_ring = 1;         // initial N(p) on patches: 1 → the 8 grid neighbours, 2 → 24
+  bool fit = false;               // fit_extents after simplification
 };
 
 struct StageTiming {
@@ -34,6 +35,7 @@ struct BuildResult {
   SourceKind kind = SourceKind::Mesh;
   std::vector<DifferentialPoint> dps;
   size_t samples = 0;         // before simplification (dps.size() is after)
+  size_t fit_dropped = 0;     // DPs fit_extents found nothing left to cover (simplified builds)
   size_t patches = 0;         // parametric inputs
   int grid = 0;               // parametric inputs
   double eps = 0.0;
@@ -44,7 +46,7 @@ struct BuildResult {
   std::vector<StageTiming> timings_ms;
 };
 
-// stage is one of "parse", "curvature", "sizing", "simplify", "encode".
+// stage is one of "parse", "curvature", "sizing", "simplify", "fit", "encode".
 using ProgressFn = std::function<void(const char* stage, size_t done, size_t total)>;
 
 // Throws InputError for unreadable input or out-of-range options.

@@ -2,31 +2,14 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <nanoflann.hpp>
+
+#include "dp_centre_tree.h"
 
 namespace dp {
 
 namespace {
-
-// nanoflann's view of the DP centres.
-struct CentreCloud {
-  const std::vector<DifferentialPoint>& dps;
-  size_t kdtree_get_point_count() const { return dps.size(); }
-  double kdtree_get_pt(size_t i, size_t dim) const { return dps[i].x[int(dim)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-
-using CentreTree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<double, CentreCloud>, CentreCloud, 3, size_t>;
-
-bool covers(const DifferentialPoint& p, const OrientedPoint& y, double depth) {
-  const PrincipalFrame& f = p.frame;
-  const Vec3 d = y.x - p.x;
-  return y.n.dot(f.n) > 0.0 && std::abs(d.dot(f.u)) <= p.a && std::abs(d.dot(f.v)) <= p.b &&
-         std::abs(d.dot(f.n)) <= depth * std::max(p.a, p.b);
-}
 
 // A radius search that stops at the first DP covering the sample.
 class FirstCover {
@@ -50,7 +33,35 @@ class FirstCover {
   bool found_ = false;
 };
 
+std::array<Vec3, 3> face_corners(const TriMesh& mesh, TriMesh::FaceHandle fh) {
+  std::array<Vec3, 3> c;
+  int k = 0;
+  for (auto vh : mesh.fv_range(fh)) {
+    const auto& p = mesh.point(vh);
+    c[k++] = Vec3(p[0], p[1], p[2]);
+  }
+  return c;
+}
+
 }  // namespace
+
+bool covers(const DifferentialPoint& p, const OrientedPoint& y, double depth) {
+  const PrincipalFrame& f = p.frame;
+  const Vec3 d = y.x - p.x;
+  return y.n.dot(f.n) > 0.0 && std::abs(d.dot(f.u)) <= p.a && std::abs(d.dot(f.v)) <= p.b &&
+         std::abs(d.dot(f.n)) <= depth * std::max(p.a, p.b);
+}
+
+double cover_radius_sq(const std::vector<DifferentialPoint>& dps, double depth) {
+  // A covered sample is within sqrt(a² + b² + (depth·max(a, b))²) of the centre.
+  double radius_sq = 0.0;
+  for (const DifferentialPoint& p : dps) {
+    const double h = depth * std::max(p.a, p.b);
+    radius_sq = std::max(radius_sq, p.a * p.a + p.b * p.b + h * h);
+  }
+  // nanoflann keeps distances strictly below worstDist: nudge the boundary out.
+  return std::nextafter(radius_sq, INFINITY);
+}
 
 std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
                                       const std::vector<OrientedPoint>& samples, double depth) {
@@ -59,18 +70,12 @@ std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
     for (size_t k = 0; k < samples.size(); ++k) out.push_back(k);
     return out;
   }
-  // A covered sample is within sqrt(a² + b² + (depth·max(a, b))²) of the centre.
-  double radius_sq = 0.0;
-  for (const DifferentialPoint& p : dps) {
-    const double h = depth * std::max(p.a, p.b);
-    radius_sq = std::max(radius_sq, p.a * p.a + p.b * p.b + h * h);
-  }
-  const CentreCloud cloud{dps};
-  CentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  const double radius_sq = cover_radius_sq(dps, depth);
+  const DpCentreCloud cloud{dps};
+  DpCentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   for (size_t k = 0; k < samples.size(); ++k) {
-    // nanoflann keeps distances strictly below worstDist: nudge the boundary in.
-    FirstCover search(dps, samples[k], depth, std::nextafter(radius_sq, INFINITY));
+    FirstCover search(dps, samples[k], depth, radius_sq);
     tree.findNeighbors(search, samples[k].x.data(), {});
     if (!search.found()) out.push_back(k);
   }
@@ -82,6 +87,7 @@ std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& 
   std::vector<OrientedPoint> out;
   out.reserve(patches.size() * size_t(per_side) * size_t(per_side));
   for (const NurbsSurface& s : patches) {
+    const double du = (s.u1 - s.u0) / per_side, dv = (s.v1 - s.v0) / per_side;
     for (int j = 0; j < per_side; ++j) {
       const double v = s.v0 + (j + 0.5) / per_side * (s.v1 - s.v0);
       for (int i = 0; i < per_side; ++i) {
@@ -90,9 +96,33 @@ std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& 
         const Vec3 n = d.Su.cross(d.Sv);
         // Parallel or vanishing derivatives: no tangent plane to orient by.
         if (!(n.norm() > 1e-12 * d.Su.norm() * d.Sv.norm())) continue;
-        out.push_back({d.S, n.normalized()});
+        const double r = 0.5 * (d.Su.norm() * du + d.Sv.norm() * dv);
+        out.push_back({d.S, n.normalized(), r});
       }
     }
+  }
+  return out;
+}
+
+std::vector<OrientedPoint> mesh_pieces(const TriMesh& mesh, int k) {
+  std::vector<OrientedPoint> out;
+  out.reserve(size_t(k) * k * mesh.n_faces());
+  for (auto fh : mesh.faces()) {
+    const std::array<Vec3, 3> c = face_corners(mesh, fh);
+    const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+    if (!(n.norm() > 0.0)) continue;
+    const Vec3 unit = n.normalized();
+    auto at = [&](int i, int j) { return c[0] + (double(i) / k) * (c[1] - c[0]) + (double(j) / k) * (c[2] - c[0]); };
+    auto piece = [&](const Vec3& p, const Vec3& q, const Vec3& r) {
+      const Vec3 centroid = (p + q + r) / 3.0;
+      const double radius = std::max({(p - centroid).norm(), (q - centroid).norm(), (r - centroid).norm()});
+      out.push_back({centroid, unit, radius});
+    };
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i + j < k; ++i) {
+        piece(at(i, j), at(i + 1, j), at(i, j + 1));
+        if (i + j + 2 <= k) piece(at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
+      }
   }
   return out;
 }
@@ -101,12 +131,7 @@ std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh) {
   std::vector<OrientedPoint> out;
   out.reserve(4 * mesh.n_faces());
   for (auto fh : mesh.faces()) {
-    Vec3 c[3];
-    int k = 0;
-    for (auto vh : mesh.fv_range(fh)) {
-      const auto& p = mesh.point(vh);
-      c[k++] = Vec3(p[0], p[1], p[2]);
-    }
+    const std::array<Vec3, 3> c = face_corners(mesh, fh);
     const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
     if (!(n.norm() > 0.0)) continue;
     const Vec3 unit = n.normalized();

@@ -10,7 +10,8 @@ namespace dp {
 
 struct OrientedPoint {
   Vec3 x;
-  Vec3 n;  // unit, oriented like the DPs' normals
+  Vec3 n;          // unit, oriented like the DPs' normals
+  double r = 0.0;  // radius of the piece of surface the sample stands for (fit_extents)
 };
 
 // How far off a DP's tangent plane a covered sample may lie, as a fraction of max(a, b).
@@ -22,18 +23,30 @@ inline constexpr double kCoverageDepth = 0.5;
 // Indices of the samples that no DP covers. A DP p covers a sample y when y's orthogonal
 // projection onto τ_p falls inside the full rectangle r_p, |(y − x_p)·n_p| <=
 // depth·max(a, b), and the sample's normal faces the same side (n_y·n_p > 0).
+bool covers(const DifferentialPoint& p, const OrientedPoint& y, double depth = kCoverageDepth);
+
+// The squared distance from a DP centre beyond which no DP of `dps` covers a sample.
+double cover_radius_sq(const std::vector<DifferentialPoint>& dps, double depth = kCoverageDepth);
+
 std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
                                       const std::vector<OrientedPoint>& samples,
                                       double depth = kCoverageDepth);
 
 // per_side × per_side samples per patch at the cell centres u0 + (k + ½)/per_side·(u1 − u0)
 // (likewise v), so they fall between the grid samples of a build; exact points, normals
-// Su × Sv normalised as sample_patches orients them. Degenerate points are skipped.
+// Su × Sv normalised as sample_patches orients them, and r a first-order bound on the
+// distance to the cell's corners, ½·(|Su|·Δu + |Sv|·Δv), however skewed the cell.
+// Degenerate points are skipped.
 std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& patches,
                                                int per_side);
 
 // Per triangle: the centroid and the three points halfway from it to the edge midpoints,
 // with the triangle's normal from its winding. Zero-area triangles are skipped.
 std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh);
+
+// Each triangle cut into k² triangles on its barycentric grid; per small triangle its
+// centroid, the triangle's normal, and r the distance to its farthest corner (fit_extents'
+// pieces). Zero-area triangles are skipped.
+std::vector<OrientedPoint> mesh_pieces(const TriMesh& mesh, int k);
 
 }  // namespace dp

@@ -124,12 +124,13 @@ CodecFrame codec_frame(const DpFileHeader& h) {
   return {h.bbox_min.cast<double>(), h.bbox_max.cast<double>(), double(h.delta)};
 }
 
-// §VI: parametric DPs need no size; mesh DPs add 0, or two non-zero extent bytes.
-void write_packed_record(ByteWriter& w, const DifferentialPoint& d, const CodecFrame& f, bool mesh) {
+// §VI: parametric DPs need no size; mesh DPs (and fitted parametric ones) add 0, or two
+// non-zero extent bytes.
+void write_packed_record(ByteWriter& w, const DifferentialPoint& d, const CodecFrame& f, bool sized) {
   uint8_t record[kPackedRecordBytes];
   encode_packed(d, f, record);
   w.bytes.insert(w.bytes.end(), record, record + kPackedRecordBytes);
-  if (!mesh) return;
+  if (!sized) return;
   if (d.explicit_size) {
     w.u8(encode_extent(d.a, f.delta));
     w.u8(encode_extent(d.b, f.delta));
@@ -148,7 +149,7 @@ DifferentialPoint read_packed_record(ByteReader& r, const DpFileHeader& h) {
   uint8_t record[kPackedRecordBytes];
   r.raw(record, kPackedRecordBytes);
   DifferentialPoint d = decode_packed(record, codec_frame(h));
-  const uint8_t first = h.source == SourceKind::Mesh ? r.u8() : 0;
+  const uint8_t first = sized_records(h) ? r.u8() : 0;
   if (first == 0) {
     resolve_size_from_bounds(d, h);
   } else {
@@ -203,7 +204,10 @@ DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   h.sample_count = r.u32();
   h.chunk_count = r.u32();
   h.grid = r.u16();
-  r.u16();  // flags, none defined in version 1
+  h.flags = r.u16();
+  if (h.flags & ~kDpFlagSizedRecords) r.fail("unknown flags " + std::to_string(h.flags));
+  if (h.flags != 0 && (h.encoding != DpEncoding::Packed || h.source != SourceKind::Parametric))
+    r.fail("the sized-records flag is for packed parametric files");
   const Vec3 lo = r.vec(), hi = r.vec();
   h.bbox_min = lo.cast<float>();
   h.bbox_max = hi.cast<float>();
@@ -293,6 +297,8 @@ std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding
   const int grid = build.kind == SourceKind::Parametric ? build.grid : 0;
   const bool packed = encoding == DpEncoding::Packed;
   const bool mesh = build.kind == SourceKind::Mesh;
+  const bool fitted = packed && !mesh &&
+      std::any_of(build.dps.begin(), build.dps.end(), [](const DifferentialPoint& d) { return d.explicit_size; });
   std::vector<uint32_t> src(build.dps.size());
   for (size_t i = 0; i < build.dps.size(); ++i) src[i] = linear_source(build.dps[i].src, grid);
 
@@ -328,7 +334,7 @@ std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding
   w.u32(uint32_t(build.samples));
   w.u32(uint32_t(chunks.size()));
   w.u16(uint16_t(grid));
-  w.u16(0);
+  w.u16(fitted ? kDpFlagSizedRecords : 0);
   w.vec(build.bbox_min);
   w.vec(build.bbox_max);
   w.f32(float(build.eps));
@@ -356,7 +362,7 @@ std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding
     w.u32(0);  // checksum, patched below
     write_sources(w, chunk_src);
     for (size_t k = first; k < end; ++k) {
-      if (packed) write_packed_record(w, build.dps[order[k]], frame, mesh);
+      if (packed) write_packed_record(w, build.dps[order[k]], frame, mesh || fitted);
       else write_raw_record(w, build.dps[order[k]]);
     }
     w.put_u32(at, uint32_t(w.bytes.size() - at - kDpChunkHeaderBytes));

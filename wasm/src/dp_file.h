@@ -22,6 +22,7 @@ struct DpFileHeader {
   uint32_t sample_count = 0;
   uint32_t chunk_count = 0;
   uint16_t grid = 0;
+  uint16_t flags = 0;  // kDpFlagSizedRecords or 0
   Eigen::Vector3f bbox_min = Eigen::Vector3f::Zero();
   Eigen::Vector3f bbox_max = Eigen::Vector3f::Zero();
   float eps = 0.0f;
@@ -35,6 +36,14 @@ struct DpFile {
 };
 
 constexpr size_t kDpHeaderBytes = 64;
+// Header flag: parametric packed records carry the size byte(s) as mesh records always do
+// (written when fit_extents shrank rectangles below their eps/delta size).
+constexpr uint16_t kDpFlagSizedRecords = 1;
+
+// Whether packed records of this file carry size bytes after their 13 bytes.
+inline bool sized_records(const DpFileHeader& h) {
+  return h.source == SourceKind::Mesh || (h.flags & kDpFlagSizedRecords);
+}
 constexpr size_t kDpChunkHeaderBytes = 20;
 constexpr uint32_t kDpMaxChunk = 4096;
 

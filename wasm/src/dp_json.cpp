@@ -37,6 +37,7 @@ nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes) {
     for (const auto& d : build.dps) enlarged += d.explicit_size;
     j["enlarged_dps"] = enlarged;
   }
+  j["fit_dropped"] = build.fit_dropped;
   nlohmann::json t = nlohmann::json::object();
   for (const auto& s : build.timings_ms) t[s.stage] = s.ms;
   j["timings_ms"] = t;
@@ -51,6 +52,7 @@ nlohmann::json dp_header_json(const DpFileHeader& h, size_t file_bytes) {
           {"samples", h.sample_count},
           {"chunks", h.chunk_count},
           {"grid", h.grid},
+          {"flags", h.flags},
           {"bbox", {vec_json(h.bbox_min.cast<double>()), vec_json(h.bbox_max.cast<double>())}},
           {"eps", h.eps},
           {"delta", h.delta},
@@ -71,6 +73,7 @@ nlohmann::json dp_point_json(const DifferentialPoint& d) {
           {"kv", d.frame.kv},
           {"a", d.a},
           {"b", d.b},
+          {"sized", d.explicit_size},
           {"diffuse", rgb_json(d.material.diffuse)},
           {"specular", rgb_json(d.material.specular)}};
 }

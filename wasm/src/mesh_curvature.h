@@ -15,7 +15,7 @@ void orient_outward(TriMesh& mesh);
 // The frame of unit normal n, unit tangent t1 of normal curvature k1 and n × t1 of k2:
 // ordered so that |ku| >= |kv| and v = n × u. Umbilics (|k1 − k2| <= 1e-6·max|k| + flat):
 // u is the tangent-plane projection of the x, y or z axis that projects longest (SPEC §4).
-// Shared by both estimators; defined in taubin_curvature.cpp.
+// Shared by both estimators (principal_frame_from_curvatures.cpp).
 PrincipalFrame principal_frame_from_curvatures(const Vec3& n, const Vec3& t1, double k1, double k2,
                                                double flat);
 

@@ -17,16 +17,10 @@
 #include <vector>
 
 #include "input_error.h"
+#include "test_files.h"
 
 namespace dp {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 TriMesh load(const std::string& bytes, const std::string& name, MeshReadReport& r) {
   return read_mesh(bytes, name, &r);

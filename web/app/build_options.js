@@ -1,10 +1,11 @@
 // The build parameters the app starts with and what the core is given for them (also
 // used by the tests, to know what a model builds into).
-export const DEFAULT_BUILD = { eps: 0.02, delta: 0, grid: 70, curvature: 'quadric', simplify: true };
+// fit: rectangles shrunk to what they cover (fit_extents.h), on in the app for the image.
+export const DEFAULT_BUILD = { eps: 0.02, delta: 0, grid: 70, curvature: 'quadric', simplify: true, fit: true };
 
 /** Panel values → the core's build options (delta 0: the core's own default). */
 export function coreOptions(b = DEFAULT_BUILD) {
-  const o = { eps: b.eps, grid: b.grid, curvature: b.curvature, simplify: !!b.simplify };
+  const o = { eps: b.eps, grid: b.grid, curvature: b.curvature, simplify: !!b.simplify, fit: !!b.fit };
   if (b.delta > 0) o.delta = b.delta;
   return o;
 }

@@ -1,8 +1,8 @@
 // The page's status area: messages (errors in red), the message over the view, the
 // progress of a build by stage or of a download, with its cancel button; and number and
 // file helpers.
-const STAGES = [['parse', 'parse'], ['curvature', 'curvature'], ['sizing', 'sizing'], ['simplify', 'simplification'], ['encode', 'encoding']];
-const STAGE_ALIASES = { simplification: 'simplify', simplifying: 'simplify', encoding: 'encode' };
+const STAGES = [['parse', 'parse'], ['curvature', 'curvature'], ['sizing', 'sizing'], ['simplify', 'simplification'], ['fit', 'fitting'], ['encode', 'encoding']];
+const STAGE_ALIASES = { simplification: 'simplify', simplifying: 'simplify', encoding: 'encode', fitting: 'fit' };
 
 export const $ = (id) => document.getElementById(id);
 export const fmt = (n) => Number(n).toLocaleString('en-US');

@@ -17,7 +17,8 @@ export const ENCODING_RAW = 0;
 export const ENCODING_PACKED = 1;
 export const DP_RECORD_BYTES = 63; // raw: 62 bytes + size tag
 export const DP_RECORD_BYTES_SIZED = 71; // raw: + two f32 half-extents
-export const DP_PACKED_BYTES = 13; // packed record (+ 1 or 2 size bytes on meshes)
+export const DP_PACKED_BYTES = 13; // packed record (+ 1 or 2 size bytes on meshes and fitted files)
+export const FLAG_SIZED_RECORDS = 1; // header flag: parametric packed records carry size bytes
 export const SOURCE_STEPS = 0;
 export const SOURCE_BITMASK = 1;
 const NO_MATERIAL = 0xffffffff;
@@ -148,7 +149,12 @@ function parseHeader(view, base) {
   if (h.headerBytes !== DP_HEADER_BYTES + 6 * h.materialCount + 4) {
     throw new DPFormatError(`header_bytes ${h.headerBytes} disagrees with material_count ${h.materialCount}`, base + 60);
   }
-  if (h.flags !== 0) throw new DPFormatError(`unknown flags 0x${h.flags.toString(16)}`, base + 22);
+  if ((h.flags & ~FLAG_SIZED_RECORDS) !== 0) throw new DPFormatError(`unknown flags 0x${h.flags.toString(16)}`, base + 22);
+  if (h.flags !== 0 && (h.encoding !== ENCODING_PACKED || h.source !== 'parametric')) {
+    throw new DPFormatError('the sized-records flag is for packed parametric files', base + 22);
+  }
+  // Mesh records always carry size bytes; fitted parametric ones when the flag says so.
+  h.sizedRecords = h.source === 'mesh' || (h.flags & FLAG_SIZED_RECORDS) !== 0;
   if (h.source === 'parametric' && h.grid < 2) throw new DPFormatError(`parametric file with grid ${h.grid} < 2`, base + 20);
   if (h.chunkCount > h.dpCount) throw new DPFormatError(`chunk_count ${h.chunkCount} exceeds dp_count ${h.dpCount}`, base + 16);
   if (h.dpCount > h.chunkCount * DP_MAX_CHUNK) {
@@ -239,7 +245,7 @@ export class DPDecoder {
   _recordBounds() {
     const h = this.header;
     if (h.encoding === ENCODING_RAW) return [DP_RECORD_BYTES, DP_RECORD_BYTES_SIZED];
-    return h.source === 'mesh' ? [DP_PACKED_BYTES + 1, DP_PACKED_BYTES + 2] : [DP_PACKED_BYTES, DP_PACKED_BYTES];
+    return h.sizedRecords ? [DP_PACKED_BYTES + 1, DP_PACKED_BYTES + 2] : [DP_PACKED_BYTES, DP_PACKED_BYTES];
   }
 
   _drain() {
@@ -443,10 +449,10 @@ export class DPDecoder {
 
   _packedRecords(view, base, p, end, o, mat) {
     const h = this.header;
-    const mesh = h.source === 'mesh';
+    const sized = h.sizedRecords;
     const ext = [0, 1, 2].map((i) => h.bboxMax[i] - h.bboxMin[i]);
     for (let k = 0; k < o.count; k++) {
-      if (p + DP_PACKED_BYTES + (mesh ? 1 : 0) > end) throw new DPFormatError(`chunk ends inside DP record ${k}`, base + p);
+      if (p + DP_PACKED_BYTES + (sized ? 1 : 0) > end) throw new DPFormatError(`chunk ends inside DP record ${k}`, base + p);
       for (let c = 0; c < 3; c++) {
         o.position[3 * k + c] = h.bboxMin[c] + (view.getUint16(p + 2 * c, true) / 65535) * ext[c];
         o.diffuse[3 * k + c] = mat.diffuse[c];
@@ -463,7 +469,7 @@ export class DPDecoder {
       o.ku[k] = ku;
       o.kv[k] = rho * ku;
       p += DP_PACKED_BYTES;
-      const w = mesh ? view.getUint8(p++) : 0;
+      const w = sized ? view.getUint8(p++) : 0;
       if (w === 0) {
         const [aa, bb] = rectangleFromCurvature(o.ku[k], o.kv[k], h.eps, h.delta);
         o.a[k] = aa;
