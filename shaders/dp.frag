@@ -31,6 +31,6 @@ void main() {
   if (!gl_FrontFacing) n = -n;
 #endif
   vec3 c = ambient * vKd;
-  for (int i = 0; i < NUM_LIGHTS; i++) c += shadeTerm(n, vL[i], vH[i], vKd, vKs, lightColor[i]);
+  for (int i = 0; i < NUM_LIGHTS; i++) c += shadeLight(n, vL[i], vH[i], vKd, vKs, lightDiffuse[i], lightSpecular[i]);
   fragColor = finishColor(c);
 }

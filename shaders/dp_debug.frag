@@ -39,7 +39,7 @@ void main() {
   if (!gl_FrontFacing) n = -n;
 #endif
   float diff = 0.0;
-  for (int i = 0; i < NUM_LIGHTS; i++) diff += max(0.0, dot(n, normalize(vL[i]))) * lightColor[i].g;
+  for (int i = 0; i < NUM_LIGHTS; i++) diff += max(0.0, dot(n, normalize(vL[i]))) * lightDiffuse[i].g;
   float shade = 0.35 + 0.65 * clamp(diff, 0.0, 1.0);
 #ifdef DEBUG_WIREFRAME
   vec2 e = (1.0 - abs(vCorner)) / max(fwidth(vCorner), vec2(1e-6)); // pixels to the border

@@ -29,12 +29,12 @@ void dpLightVectors(vec3 x, vec3 u, vec3 v, vec3 n, float s1, float s2, out vec3
 #ifdef DP_FRAGMENT_STAGE
 // The same, shaded at once for the deferred pass, unrolled by hand (no arrays indexed in
 // loops: SwiftShader keeps those in memory). nrm is the DP's local normal at (s1, s2).
-vec3 dpShadeOne(vec4 lp, vec3 color, vec3 x, vec3 u, vec3 v, vec3 n, vec3 s, vec3 hw, vec3 nrm, vec3 kd, vec3 ks) {
+vec3 dpShadeOne(vec4 lp, vec3 cd, vec3 cs, vec3 x, vec3 u, vec3 v, vec3 n, vec3 s, vec3 hw, vec3 nrm, vec3 kd, vec3 ks) {
   vec3 Lw = lp.xyz - lp.w * x;
   float invDl = inversesqrt(dot(Lw, Lw));
   vec3 l = vec3(dot(Lw, u), dot(Lw, v), dot(Lw, n)) * invDl;
   invDl *= lp.w;
-  return shadeTerm(nrm, l - s * invDl, l + hw + (dot(l.xy, s.xy) * l - s) * invDl, kd, ks, color);
+  return shadeLight(nrm, l - s * invDl, l + hw + (dot(l.xy, s.xy) * l - s) * invDl, kd, ks, cd, cs);
 }
 
 vec3 dpShade(vec3 x, vec3 u, vec3 v, vec3 n, float s1, float s2, vec3 nrm, vec3 kd, vec3 ks) {
@@ -44,15 +44,15 @@ vec3 dpShade(vec3 x, vec3 u, vec3 v, vec3 n, float s1, float s2, vec3 nrm, vec3 
   vec3 s = vec3(s1, s2, 0.0);
   vec3 hw = w + (dot(w.xy, s.xy) * w - s) * invDe;
   vec3 c = ambient * kd;
-  c += dpShadeOne(lightPos[0], lightColor[0], x, u, v, n, s, hw, nrm, kd, ks);
+  c += dpShadeOne(lightPos[0], lightDiffuse[0], lightSpecular[0], x, u, v, n, s, hw, nrm, kd, ks);
 #if NUM_LIGHTS > 1
-  c += dpShadeOne(lightPos[1], lightColor[1], x, u, v, n, s, hw, nrm, kd, ks);
+  c += dpShadeOne(lightPos[1], lightDiffuse[1], lightSpecular[1], x, u, v, n, s, hw, nrm, kd, ks);
 #endif
 #if NUM_LIGHTS > 2
-  c += dpShadeOne(lightPos[2], lightColor[2], x, u, v, n, s, hw, nrm, kd, ks);
+  c += dpShadeOne(lightPos[2], lightDiffuse[2], lightSpecular[2], x, u, v, n, s, hw, nrm, kd, ks);
 #endif
 #if NUM_LIGHTS > 3
-  c += dpShadeOne(lightPos[3], lightColor[3], x, u, v, n, s, hw, nrm, kd, ks);
+  c += dpShadeOne(lightPos[3], lightDiffuse[3], lightSpecular[3], x, u, v, n, s, hw, nrm, kd, ks);
 #endif
   return c;
 }

@@ -18,7 +18,7 @@ void main() {
   vec3 c = ambient * kd;
   for (int i = 0; i < NUM_LIGHTS; i++) {
     vec3 l = lightPos[i].w > 0.5 ? normalize(lightPos[i].xyz - vWorld) : lightPos[i].xyz;
-    c += shadeTerm(n, l, l + w, kd, ks, lightColor[i]);
+    c += shadeLight(n, l, l + w, kd, ks, lightDiffuse[i], lightSpecular[i]);
   }
   fragColor = finishColor(c);
 }

@@ -69,7 +69,7 @@ void main() {
   vec3 col = ambient * d.kd;
   for (int k = 0; k < NUM_LIGHTS; k++) {
     vec3 l = lightPos[k].w > 0.5 ? normalize(lightPos[k].xyz - d.x) : lightPos[k].xyz;
-    col += shadeTerm(n, l, l + w, d.kd, d.ks, lightColor[k]);
+    col += shadeLight(n, l, l + w, d.kd, d.ks, lightDiffuse[k], lightSpecular[k]);
   }
   vColor = col;
 }

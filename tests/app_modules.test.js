@@ -17,14 +17,14 @@ test('the view state survives the URL hash', () => {
     mode: 'dp-exact', split: true, baseline: 'ep', up: 'z', doubleSided: true,
     camera: { position: [1.2345678, -2, 3.5e-7], target: [0, 0.25, -1] },
     lights: [
-      { type: 'directional', position: [0.1, 0.2, 0.97], color: [0.75, 0.75, 0.75] },
-      { type: 'point', position: [10, -3, 4], color: [0.35, 0.3, 0.2] },
+      { type: 'directional', position: [0.1, 0.2, 0.97], diffuse: [0.75, 0.75, 0.75], specular: [0.75, 0.75, 0.75] },
+      { type: 'point', position: [10, -3, 4], diffuse: [0, 1, 0], specular: [1, 0, 0.125] },
     ],
     shininess: 12, ambient: 0.06,
     material: { override: true, diffuse: [0.8, 0.5, 0.3], specular: [0.2, 0.2, 0.2] },
   };
   const hash = encodeHash(state);
-  assert.match(hash, /^mode=dp-exact&split=ep&up=z&ds=1&cam=1\.234568,-2,3\.5e-7,0,0\.25,-1&lights=d,0\.1,0\.2,0\.97,0\.75,0\.75,0\.75;p,10,-3,4,0\.35,0\.3,0\.2&shin=12&amb=0\.06&kd=/);
+  assert.match(hash, /^mode=dp-exact&split=ep&up=z&ds=1&cam=1\.234568,-2,3\.5e-7,0,0\.25,-1&lights=d,0\.1,0\.2,0\.97,0\.75,0\.75,0\.75;p,10,-3,4,0,1,0,1,0,0\.125&shin=12&amb=0\.06&kd=/);
   const { state: back, ignored } = decodeHash(`#${hash}`, { modes: ALL_MODES, baselines: BASELINES });
   assert.deepEqual(ignored, []);
   assert.equal(back.mode, 'dp-exact');
@@ -34,14 +34,36 @@ test('the view state survives the URL hash', () => {
   assert.equal(back.doubleSided, true);
   assert.deepEqual(back.camera.target, [0, 0.25, -1]);
   assert.ok(Math.abs(back.camera.position[0] - 1.2345678) < 1e-6);
-  assert.deepEqual(back.lights, [
-    { type: 'directional', position: [0.1, 0.2, 0.97], color: [0.75, 0.75, 0.75] },
-    { type: 'point', position: [10, -3, 4], color: [0.35, 0.3, 0.2] },
-  ]);
+  assert.deepEqual(back.lights, state.lights);
   assert.equal(back.shininess, 12);
   assert.deepEqual(back.material, state.material);
   // not split: no split parameter
   assert.doesNotMatch(encodeHash({ ...state, split: false }), /split=/);
+});
+
+test('lights in the hash: two colours each, and the one colour of older links', () => {
+  // a link made before lights had two colours: its colour is both
+  const old = decodeHash('#lights=d,0,1,1,0.5,0.25,1;p,3,4,5,0.2,0.2,0.2');
+  assert.deepEqual(old.ignored, []);
+  assert.deepEqual(old.state.lights, [
+    { type: 'directional', position: [0, 1, 1], diffuse: [0.5, 0.25, 1], specular: [0.5, 0.25, 1] },
+    { type: 'point', position: [3, 4, 5], diffuse: [0.2, 0.2, 0.2], specular: [0.2, 0.2, 0.2] },
+  ]);
+  // and a state that still has one colour a light (as before) is written in that form
+  assert.equal(encodeHash({ lights: [{ type: 'point', position: [1, 2, 3], color: [0.1, 0.2, 0.3] }] }), 'lights=p,1,2,3,0.1,0.2,0.3');
+  // two colours round-trip exactly (7 significant digits)
+  const lights = [
+    { type: 'directional', position: [0.6, 0.4, -0.7], diffuse: [0, 1, 0], specular: [1, 0, 0] },
+    { type: 'point', position: [-1.5, 2.25, 8], diffuse: [0.1234567, 0.5, 0.75], specular: [0.9, 0.8, 0.7] },
+    { type: 'directional', position: [0, -1, 0.2], diffuse: [0.2, 0.18, 0.15], specular: [0.2, 0.18, 0.15] },
+  ];
+  const hash = encodeHash({ lights });
+  assert.equal(hash, 'lights=d,0.6,0.4,-0.7,0,1,0,1,0,0;p,-1.5,2.25,8,0.1234567,0.5,0.75,0.9,0.8,0.7;d,0,-1,0.2,0.2,0.18,0.15');
+  assert.deepEqual(decodeHash(hash).state.lights, lights);
+  // neither 6 nor 9 numbers after the type: refused
+  for (const bad of ['lights=d,0,1,1,1,0,0,1,0', 'lights=d,0,1,1,1,0,0,1,0,0,1', 'lights=d,0,1,1,1,0,0,x,0,0']) {
+    assert.deepEqual(decodeHash(bad), { state: {}, ignored: ['lights'] }, bad);
+  }
 });
 
 test('malformed hash parameters are left out and named', () => {

@@ -104,7 +104,8 @@ test('a shared link opens the same scene with the same camera, lights and mode',
   assert.equal(state2.lights.length, 1);
   assert.equal(state2.lights[0].type, state1.lights[0].type);
   assert.ok(close(state2.lights[0].position, state1.lights[0].position, 1e-5));
-  assert.ok(close(state2.lights[0].color, state1.lights[0].color, 1e-5));
+  assert.ok(close(state2.lights[0].diffuse, state1.lights[0].diffuse, 1e-5));
+  assert.ok(close(state2.lights[0].specular, state1.lights[0].specular, 1e-5));
 
   const img2 = await snapshot(other.page);
   saveShot('share-after', img2);

@@ -5,7 +5,7 @@ import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
-import { renderJobs } from '../../cli/render.js';
+import { renderJobs, startStaticServer, openRenderPage, renderInPage } from '../../cli/render.js';
 import { compareImages } from '../../cli/compare.js';
 import { run, tempDir } from '../cli_helpers.js';
 
@@ -95,4 +95,46 @@ test('CLI: render writes a PNG, compare reads two and reports JSON', { skip }, (
   assert.equal(run(['render', 'sphere', '-o', a, '--mode', 'nope']).code, 2);
   assert.equal(run(['render', path.join(dir, 'missing.dp'), '-o', a]).code, 1);
   assert.equal(run(['compare', a]).code, 2);
+});
+
+// One light, diffuse pure green and specular pure red, no ambient: green where lit, red only
+// in the highlight, no blue anywhere; swapping the two colours moves the specular term from
+// the red channel to the green one unchanged (the analytic scenes' ks is grey). And the
+// default rig written out with one colour a light (the older form) draws the same pixels.
+test('each light has its own diffuse and specular colour, in every mode', { skip }, async (t) => {
+  const server = await startStaticServer();
+  const { browser, page, errors } = await openRenderPage(server.url);
+  try {
+    const render = (p) => renderInPage(page, { width: W, height: H, frames: 0, scene: 'sphere:400', ...p }, errors);
+    const greenRed = [{ diffuse: [0, 1, 0], specular: [1, 0, 0] }];
+    const redGreen = [{ diffuse: [1, 0, 0], specular: [0, 1, 0] }];
+    for (const job of [{ mode: 'dp' }, { mode: 'dp', shading: 'forward' }, { mode: 'dp-exact' }, { mode: 'ep' }, { mode: 'sp' }, { mode: 'reference' }]) {
+      const name = `${job.mode}${job.shading ? `/${job.shading}` : ''}`;
+      const a = (await render({ ...job, lights: greenRed, ambient: 0 })).rgba;
+      const b = (await render({ ...job, lights: redGreen, ambient: 0 })).rgba;
+      let model = 0, maxBlue = 0, highlight = 0, greenOnly = 0, redest = -1, redestG = 0, swapDiff = 0;
+      for (let i = 0; i < a.length; i += 4) {
+        if (a[i] + a[i + 1] + a[i + 2] === 0) continue; // background
+        model++;
+        maxBlue = Math.max(maxBlue, a[i + 2], b[i + 2]);
+        if (a[i] >= 40) highlight++;
+        if (a[i + 1] >= 40 && a[i] <= 3) greenOnly++;
+        if (a[i] > redest) { redest = a[i]; redestG = a[i + 1]; }
+        swapDiff = Math.max(swapDiff, Math.abs(a[i] - b[i + 1]));
+      }
+      t.diagnostic(`${name}: ${model} px, highlight ${highlight}, green only ${greenOnly}, red peak ${redest} (green ${redestG}), swap ${swapDiff}`);
+      assert.ok(model > 0.12 * W * H, `${name}: the sphere is drawn (${model} px)`);
+      assert.ok(maxBlue <= 2, `${name}: no light is blue, yet blue ${maxBlue}`);
+      assert.ok(highlight > 20 && highlight < 0.15 * model, `${name}: a red highlight of ${highlight} of ${model} px`);
+      assert.ok(greenOnly > 0.3 * model, `${name}: green diffuse without red on ${greenOnly} of ${model} px`);
+      assert.ok(redest > 50 && redestG > 60, `${name}: the highlight (red ${redest}) sits on the lit side (green ${redestG})`);
+      assert.ok(swapDiff <= 1, `${name}: the specular term moves with the specular colour (max diff ${swapDiff})`);
+    }
+    const rigDefault = (await render({ mode: 'dp' })).rgba;
+    const rigOneColour = (await render({ mode: 'dp', lights: [{ color: [0.75, 0.75, 0.75] }, { color: [0.35, 0.35, 0.35] }] })).rgba;
+    assert.ok(rigDefault.equals(rigOneColour), 'one colour a light is both colours');
+  } finally {
+    await browser.close();
+    await server.close();
+  }
 });

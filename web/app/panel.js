@@ -1,18 +1,26 @@
 // The control panel (lil-gui): build parameters (re-run the build in the worker), the
-// render mode and split screen, the camera's up axis, lights, and a material override.
+// render mode and split screen, the camera's up axis, lights (count, shininess, ambient;
+// each light's type, position or direction, diffuse and specular colour), and a material
+// override.
 import GUI from 'lil-gui';
 import { ALL_MODES, BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
 
 const optionsOf = (modes) => Object.fromEntries(modes.map((m) => [MODE_LABELS[m] ?? m, m]));
 
+// A light as the panel edits it (lil-gui wants one number a control: x, y, z).
+const panelLight = (l) => ({
+  type: l.type, x: l.position[0], y: l.position[1], z: l.position[2],
+  diffuse: [...(l.diffuse ?? l.color)], specular: [...(l.specular ?? l.color)],
+});
+
 const EXTRA_LIGHTS = [
-  { type: 'directional', position: [0.6, 0.4, -0.7], color: [0.3, 0.3, 0.35] },
-  { type: 'directional', position: [0, -1, 0.2], color: [0.2, 0.18, 0.15] },
+  { type: 'directional', position: [0.6, 0.4, -0.7], diffuse: [0.3, 0.3, 0.35], specular: [0.3, 0.3, 0.35] },
+  { type: 'directional', position: [0, -1, 0.2], diffuse: [0.2, 0.18, 0.15], specular: [0.2, 0.18, 0.15] },
 ];
 
 /**
  * @param {HTMLElement} container
- * @param {object} o  { viewer, build: {eps, delta, grid, curvature, simplify}, onRebuild(build),
+ * @param {object} o  { viewer, build: {eps, delta, grid, curvature, simplify, fit}, onRebuild(build),
  *                      onViewChange() }
  */
 export function createPanel(container, o) {
@@ -23,7 +31,7 @@ export function createPanel(container, o) {
 
   // --- build ---
   const build = { ...o.build, rebuild: () => o.onRebuild({ ...buildValues() }) };
-  const buildValues = () => ({ eps: build.eps, delta: build.delta, grid: build.grid, curvature: build.curvature, simplify: build.simplify });
+  const buildValues = () => ({ eps: build.eps, delta: build.delta, grid: build.grid, curvature: build.curvature, simplify: build.simplify, fit: build.fit });
   const fb = gui.addFolder('Build');
   let rebuildTimer = null;
   const rebuildSoon = () => {
@@ -36,6 +44,7 @@ export function createPanel(container, o) {
     fb.add(build, 'grid', 2, 200, 1).name('grid (patches)').onFinishChange(rebuildSoon),
     fb.add(build, 'curvature', ['quadric', 'taubin']).name('curvature').onFinishChange(rebuildSoon),
     fb.add(build, 'simplify').name('simplify').onFinishChange(rebuildSoon),
+    fb.add(build, 'fit').name('fit rectangles').onFinishChange(rebuildSoon),
     fb.add(build, 'rebuild').name('rebuild now'),
   ];
   const buildNote = document.createElement('div');
@@ -67,13 +76,13 @@ export function createPanel(container, o) {
   let lightFolders = [];
   let lights = [];
   const applyLights = () => {
-    viewer.setLights(lights.map((l) => ({ type: l.type, position: [l.x, l.y, l.z], color: [...l.color] })), lightsState.shininess, lightsState.ambient);
+    viewer.setLights(lights.map((l) => ({ type: l.type, position: [l.x, l.y, l.z], diffuse: [...l.diffuse], specular: [...l.specular] })), lightsState.shininess, lightsState.ambient);
     changed();
   };
   const countCtl = fl.add(lightsState, 'count', 1, MAX_LIGHTS, 1).name('count').onFinishChange((n) => {
     while (lights.length < n) {
       const e = EXTRA_LIGHTS[(lights.length) % EXTRA_LIGHTS.length];
-      lights.push({ type: e.type, x: e.position[0], y: e.position[1], z: e.position[2], color: [...e.color] });
+      lights.push(panelLight(e));
     }
     lights.length = n;
     rebuildLightFolders();
@@ -109,7 +118,8 @@ export function createPanel(container, o) {
         makeXYZ();
         applyLights();
       });
-      f.addColor(l, 'color').name('colour').onChange(applyLights);
+      f.addColor(l, 'diffuse').name('diffuse colour').onChange(applyLights);
+      f.addColor(l, 'specular').name('specular colour').onChange(applyLights);
       l.fromCamera = () => {
         const cam = viewer.getCameraState();
         const d = [0, 1, 2].map((k) => cam.position[k] - cam.target[k]);
@@ -142,7 +152,7 @@ export function createPanel(container, o) {
     refresh() {
       Object.assign(view, { mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided });
       for (const c of Object.values(viewCtl)) c.updateDisplay();
-      lights = viewer.lights.map((l) => ({ type: l.type, x: l.position[0], y: l.position[1], z: l.position[2], color: [...l.color] }));
+      lights = viewer.lights.map(panelLight);
       lightsState.count = lights.length;
       lightsState.shininess = viewer.shininess;
       lightsState.ambient = viewer.ambient;

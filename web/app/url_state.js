@@ -2,7 +2,10 @@
 // /scenes/<id>.dp), the hash carries what is needed to see it again the same way:
 //   mode=dp  split=ep (the baseline beside DP, absent when not split)  up=z  ds=1
 //   cam=px,py,pz,tx,ty,tz (camera position and orbit target, world units)
-//   lights=d,x,y,z,r,g,b;p,x,y,z,r,g,b (d: directional, xyz towards the light; p: point)
+//   lights=d,x,y,z,dr,dg,db,sr,sg,sb;p,… (d: directional, xyz towards the light; p: point;
+//     then the light's diffuse and specular colour, 0..1). A light whose two colours are
+//     equal is written with one, d,x,y,z,r,g,b — the form of links made before lights
+//     had two colours, which are still read (that colour for both).
 //   shin=40  amb=0.06  kd=r,g,b  ks=r,g,b (material override, 0..1)
 export const HASH_KEYS = ['mode', 'split', 'up', 'ds', 'cam', 'lights', 'shin', 'amb', 'kd', 'ks'];
 
@@ -27,7 +30,11 @@ export function encodeHash(state) {
   if (state.doubleSided !== undefined) p.set('ds', state.doubleSided ? '1' : '0');
   if (state.camera) p.set('cam', [...state.camera.position, ...state.camera.target].map(num).join(','));
   if (state.lights?.length) {
-    p.set('lights', state.lights.map((l) => [l.type === 'point' ? 'p' : 'd', ...l.position.map(num), ...l.color.map(num)].join(',')).join(';'));
+    p.set('lights', state.lights.map((l) => {
+      const d = (l.diffuse ?? l.color).map(num), s = (l.specular ?? l.color).map(num);
+      const colours = d.every((x, i) => x === s[i]) ? d : [...d, ...s];
+      return [l.type === 'point' ? 'p' : 'd', ...l.position.map(num), ...colours].join(',');
+    }).join(';'));
   }
   if (state.shininess !== undefined) p.set('shin', num(state.shininess));
   if (state.ambient !== undefined) p.set('amb', num(state.ambient));
@@ -68,9 +75,10 @@ export function decodeHash(hash, { modes = null, baselines = null } = {}) {
     const lights = [];
     for (const part of p.get('lights').split(';').slice(0, 4)) {
       const f = part.split(',');
-      const v = numbers(f.slice(1).join(','), 6);
+      const v = numbers(f.slice(1).join(','), f.length === 10 ? 9 : 6); // two colours, or one (older links)
       if ((f[0] !== 'd' && f[0] !== 'p') || !v) { lights.length = 0; break; }
-      lights.push({ type: f[0] === 'p' ? 'point' : 'directional', position: v.slice(0, 3), color: v.slice(3) });
+      const diffuse = v.slice(3, 6), specular = v.length === 9 ? v.slice(6, 9) : [...diffuse];
+      lights.push({ type: f[0] === 'p' ? 'point' : 'directional', position: v.slice(0, 3), diffuse, specular });
     }
     if (lights.length) out.lights = lights; else bad('lights');
   }

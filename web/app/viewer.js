@@ -17,7 +17,7 @@ import { createSplats, SPLAT_MODES } from '../render/splats.js';
 import { createReferenceMesh, dominantColors } from '../render/reference_mesh.js';
 import { falseColorRange } from '../render/debug_views.js';
 import { makeCamera, boundsSphere, DEFAULT_VIEW, DEFAULT_FOV } from '../render/view.js';
-import { defaultLights, MAX_LIGHTS, DEFAULT_SHININESS, DEFAULT_AMBIENT } from '../render/lights.js';
+import { defaultLights, lightColors, MAX_LIGHTS, DEFAULT_SHININESS, DEFAULT_AMBIENT } from '../render/lights.js';
 import { splatRadiiAsync } from './knn.js';
 
 THREE.ColorManagement.enabled = false; // as render_page.js: colours are linear, unconverted
@@ -47,12 +47,20 @@ function recolor(dps, material) {
   return { ...dps, diffuse, specular };
 }
 
-/** The light rig of lights.js from the app's lights ({type, position, color}). */
+/**
+ * An app light, { type, position, diffuse, specular }, from one given with both colours,
+ * one of them, or the single `color` of older states (both colours).
+ */
+export function appLight(l) {
+  return { type: l.type === 'point' ? 'point' : 'directional', position: [...l.position], ...lightColors(l) };
+}
+
+/** The light rig of lights.js from the app's lights ({type, position, diffuse, specular}). */
 export function rigOf(lights, shininess = DEFAULT_SHININESS, ambient = DEFAULT_AMBIENT[0]) {
   return {
-    lights: lights.slice(0, MAX_LIGHTS).map((l) => (l.type === 'point'
-      ? { type: 'point', position: [...l.position], color: [...l.color] }
-      : { type: 'directional', direction: [...l.position], color: [...l.color] })),
+    lights: lights.slice(0, MAX_LIGHTS).map(appLight).map((l) => (l.type === 'point'
+      ? { type: 'point', position: l.position, diffuse: l.diffuse, specular: l.specular }
+      : { type: 'directional', direction: l.position, diffuse: l.diffuse, specular: l.specular })),
     ambient: [ambient, ambient, ambient],
     shininess,
   };
@@ -254,10 +262,14 @@ export class Viewer {
     this.requestDraw();
   }
 
-  /** lights: [{type: 'directional'|'point', position: [x,y,z] (towards the light for directional), color: [r,g,b]}] */
+  /**
+   * lights: [{type: 'directional'|'point', position: [x,y,z] (towards the light for
+   * directional), diffuse: [r,g,b], specular: [r,g,b]}] (0..1); a light with one `color`
+   * (older states and links) gets it for both.
+   */
   setLights(lights, shininess = this.shininess, ambient = this.ambient) {
     if (!lights.length) throw new Error('at least one light');
-    this.lights = lights.slice(0, MAX_LIGHTS).map((l) => ({ type: l.type, position: [...l.position], color: [...l.color] }));
+    this.lights = lights.slice(0, MAX_LIGHTS).map(appLight);
     this.shininess = shininess;
     this.ambient = ambient;
     this.rigVersion++;
@@ -270,7 +282,7 @@ export class Viewer {
     const cam = this.camera.clone();
     cam.userData.radius = this.scene?.radius ?? 1;
     const rig = defaultLights(cam);
-    return rig.lights.map((l) => ({ type: l.type, position: l.type === 'point' ? l.position : l.direction, color: l.color }));
+    return rig.lights.map((l) => appLight({ ...l, position: l.type === 'point' ? l.position : l.direction }));
   }
 
   setMaterial(material) {

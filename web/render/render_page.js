@@ -5,12 +5,13 @@
 // params: src (URL of a .dp file) or scene ('sphere:2000', 'torus:32x64', analytic.js),
 //   mode (dp dp-exact sp rp ep reference wireframe ku kv mean gauss rho), width, height,
 //   view ('az,el,dist'), path (dp_mesh.js), frames (timed frames), model (URL of a mesh
-//   for mode=reference: .obj), background ([r,g,b] 0..255), doubleSided, splat options.
+//   for mode=reference: .obj), background ([r,g,b] 0..255), doubleSided, splat options,
+//   lights (see rigFor), shininess, ambient.
 import * as THREE from 'three';
 import { DPDecoder, concatChunks } from './dp_decoder.js';
 import { analyticScene } from './analytic.js';
 import { makeCamera, parseView } from './view.js';
-import { defaultLights } from './lights.js';
+import { defaultLights, lightColors, MAX_LIGHTS } from './lights.js';
 import { createNormalMapTexture } from './normal_maps.js';
 import { DPMesh, expandedCorners } from './dp_mesh.js';
 import { createDPDrawable, DP_MODES, DEBUG_MODES } from './dp_material.js';
@@ -20,6 +21,30 @@ import { createSplats, SPLAT_MODES } from './splats.js';
 import { falseColorRange } from './debug_views.js';
 
 export const MODES = [...DP_MODES, ...SPLAT_MODES, 'reference', ...DEBUG_MODES];
+
+/**
+ * The light rig: the default one of lights.js for the camera, or with p.lights (a list,
+ * one entry a light) lights over it, each { diffuse, specular } or { color } (both) and
+ * optionally { type, position | direction }; an entry without a place takes that of the
+ * default light of its index. p.shininess and p.ambient (a number or [r,g,b]) replace
+ * those of the rig.
+ */
+function rigFor(camera, p) {
+  const rig = defaultLights(camera);
+  if (Array.isArray(p.lights)) {
+    if (p.lights.length < 1 || p.lights.length > MAX_LIGHTS) throw new Error(`lights: between 1 and ${MAX_LIGHTS}, got ${p.lights.length}`);
+    rig.lights = p.lights.map((l, i) => {
+      const base = l.type || l.position || l.direction ? {} : rig.lights[i];
+      if (!base) throw new Error(`lights[${i}]: give its type and position or direction`);
+      const out = { ...base, ...l, ...lightColors({ ...base, ...l }) };
+      delete out.color;
+      return out;
+    });
+  }
+  if (p.shininess !== undefined) rig.shininess = Number(p.shininess);
+  if (p.ambient !== undefined) rig.ambient = Array.isArray(p.ambient) ? p.ambient.map(Number) : [0, 1, 2].map(() => Number(p.ambient));
+  return rig;
+}
 
 let renderer = null;
 
@@ -103,7 +128,7 @@ async function prepare(p) {
   const { dps, bboxMin, bboxMax, meshFn } = await loadScene(p);
   const r = getRenderer(width, height);
   const camera = makeCamera(bboxMin, bboxMax, view, width / height, p.up ?? 'y');
-  const rig = defaultLights(camera);
+  const rig = rigFor(camera, p);
   const doubleSided = p.doubleSided === true || p.doubleSided === 'true';
   const sort = !(p.sort === false || p.sort === 'false');
   const stats = { mode, primitives: dps.count };
