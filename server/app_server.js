@@ -16,6 +16,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 export const APP_MOUNTS = [
   ['/node_modules/three/', path.join(root, 'node_modules', 'three')],
   ['/node_modules/lil-gui/', path.join(root, 'node_modules', 'lil-gui')],
+  ['/node_modules/draco3d/', path.join(root, 'node_modules', 'draco3d')], // the .drc decoder (web/app/gltf_to_mesh.js)
   ['/shaders/', path.join(root, 'shaders')],
   ['/public/', path.join(root, 'public')],
   ['/wasm/', path.join(root, 'build', 'wasm')],

@@ -1,7 +1,7 @@
 // What to do with an opened or dropped file: a .dp is decoded directly; OBJ (meshes and
 // free-form NURBS), PLY (faces or tristrips), OFF, STL and .bpt go to the core in its
-// worker; glTF / GLB / Draco are loaded with three's loaders and sent to the core as a
-// binary PLY. Each kind also says how to get the reference mesh (the source surface)
+// worker; glTF / GLB (Draco-compressed too) are loaded with three's loaders, bare Draco
+// meshes (.drc) with draco3d's decoder, and sent to the core as a binary PLY. Each kind also says how to get the reference mesh (the source surface)
 // for the 'reference' mode, parsed only when that mode is asked for.
 import { parseOBJ, parsePLY, parseBPT } from '../render/mesh_loader.js';
 import { loadGLTF, loadDRC, toBinaryPLY } from './gltf_to_mesh.js';

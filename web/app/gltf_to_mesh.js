@@ -1,13 +1,19 @@
-// glTF / GLB (Draco-compressed too) and bare Draco (.drc) files, loaded with three's
-// GLTFLoader and DRACOLoader, flattened into one triangle mesh in world space (every mesh
-// of the default scene with its node transforms), welded by position (glTF splits
-// vertices at UV and normal seams, which would cut the surface the core estimates
-// curvature on), and written as a binary PLY the core's reader takes.
+// glTF / GLB (Draco-compressed too, KHR_draco_mesh_compression), loaded with three's
+// GLTFLoader and DRACOLoader, and bare Draco meshes (.drc), decoded by draco3d's decoder
+// (the npm package, served from /node_modules/draco3d/) in a worker of their own; each
+// flattened into one triangle mesh in world space (every mesh of the default scene with
+// its node transforms), welded by position (glTF and Draco split vertices at UV and
+// normal seams, which would cut the surface the core estimates curvature on), and written
+// as a binary PLY the core's reader takes.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
 
 export const DRACO_DECODER_PATH = '/node_modules/three/examples/jsm/libs/draco/';
+// draco3d's decoder (the npm package): its Emscripten module runs in browsers and workers
+// too, whatever its file name says.
+export const DRACO3D_PATH = '/node_modules/draco3d/';
+export const DRACO3D_FILES = { script: 'draco_decoder_nodejs.js', wasm: 'draco_decoder.wasm' };
 
 let draco = null;
 function dracoLoader() {
@@ -123,18 +129,131 @@ export async function loadGLTF(bytes, name, siblings = new Map()) {
   }
 }
 
-/** A bare Draco mesh (.drc). Returns { position, index }. */
-export async function loadDRC(bytes, name) {
-  const loader = dracoLoader();
-  const geometry = await new Promise((resolve, reject) => {
-    loader.parse(bufferOf(bytes), resolve, (e) => reject(e));
-  }).catch((e) => {
-    const why = e?.message ?? (typeof e?.error === 'string' ? e.error : e?.error?.message) ?? String(e);
-    throw new Error(`${name}: not a readable Draco file (${String(why).replace(/^THREE\.DRACOLoader: /, '')})`);
+// The .drc worker: loads draco3d's decoder once (the wasm fetched here and handed over,
+// so no file name is guessed), then decodes one file a message into positions and
+// triangles. Kept as a function so that it can be shipped as a Blob.
+function dracoWorkerMain() {
+  let module = null;
+  const fail = (id, error) => self.postMessage({ id, error });
+  self.onmessage = async (e) => {
+    const { id, script, wasm, bytes } = e.data;
+    let M, decoder, mesh;
+    try {
+      if (!module) {
+        module = (async () => {
+          importScripts(script);
+          const res = await fetch(wasm);
+          if (!res.ok) throw new Error(`the Draco decoder (${wasm}) did not load: HTTP ${res.status}`);
+          const wasmBinary = await res.arrayBuffer();
+          // eslint-disable-next-line no-undef
+          return new Promise((resolve) => { DracoDecoderModule({ wasmBinary, onModuleLoaded: resolve }); });
+        })();
+      }
+      M = await module;
+      const array = new Int8Array(bytes);
+      decoder = new M.Decoder();
+      const magic = String.fromCharCode(...new Uint8Array(bytes, 0, Math.min(5, bytes.byteLength)));
+      const type = magic === 'DRACO' ? decoder.GetEncodedGeometryType(array) : M.INVALID_GEOMETRY_TYPE;
+      if (type === M.POINT_CLOUD) return fail(id, { pointCloud: true });
+      if (type !== M.TRIANGULAR_MESH) return fail(id, { message: 'no Draco header' });
+      mesh = new M.Mesh();
+      const status = decoder.DecodeArrayToMesh(array, array.byteLength, mesh);
+      if (!status.ok() || mesh.ptr === 0) return fail(id, { message: status.error_msg() || 'the decoder refused it' });
+      const attrId = decoder.GetAttributeId(mesh, M.POSITION);
+      if (attrId < 0) return fail(id, { message: 'it has no positions' });
+      const attr = decoder.GetAttribute(mesh, attrId);
+      const nc = attr.num_components();
+      if (nc < 3) return fail(id, { message: `its positions have ${nc} components` });
+      const np = mesh.num_points(), nf = mesh.num_faces();
+      const all = np * nc, posBytes = 4 * all, idxBytes = 12 * nf;
+      const pp = M._malloc(posBytes), ip = M._malloc(idxBytes);
+      let raw, index;
+      try {
+        decoder.GetAttributeDataArrayForAllPoints(mesh, attr, M.DT_FLOAT32, posBytes, pp);
+        decoder.GetTrianglesUInt32Array(mesh, idxBytes, ip);
+        raw = new Float32Array(M.HEAPF32.buffer, pp, all).slice();
+        index = new Uint32Array(M.HEAPF32.buffer, ip, 3 * nf).slice();
+      } finally {
+        M._free(pp);
+        M._free(ip);
+      }
+      for (let k = 0; k < index.length; k++) {
+        if (index[k] >= np) return fail(id, { message: `a triangle names vertex ${index[k]} of ${np}` });
+      }
+      let position = raw;
+      if (nc !== 3) {
+        position = new Float32Array(3 * np);
+        for (let i = 0; i < np; i++) position.set(raw.subarray(i * nc, i * nc + 3), 3 * i);
+      }
+      self.postMessage({ id, position, index, points: np }, [position.buffer, index.buffer]);
+    } catch (err) {
+      fail(id, { message: String(err?.message ?? err), fatal: true });
+    } finally {
+      if (M && mesh) M.destroy(mesh);
+      if (M && decoder) M.destroy(decoder);
+    }
+  };
+}
+
+let dracoWorker = null;
+let dracoJobs = 0;
+function dracoDecode(bytes) {
+  if (!dracoWorker) {
+    const url = URL.createObjectURL(new Blob([`(${dracoWorkerMain.toString()})();`], { type: 'text/javascript' }));
+    dracoWorker = new Worker(url);
+    URL.revokeObjectURL(url);
+  }
+  const worker = dracoWorker;
+  const id = ++dracoJobs;
+  const base = new URL(DRACO3D_PATH, location.href);
+  const copy = bytes.slice().buffer; // the caller keeps its bytes
+  return new Promise((resolve, reject) => {
+    const done = () => {
+      worker.removeEventListener('message', onMessage);
+      worker.removeEventListener('error', onError);
+    };
+    const drop = () => {
+      // after a failure inside the decoder its memory is not to be trusted: start afresh
+      if (dracoWorker === worker) dracoWorker = null;
+      worker.terminate();
+    };
+    const onMessage = (e) => {
+      if (e.data.id !== id) return;
+      done();
+      if (e.data.error) {
+        if (e.data.error.fatal) drop();
+        reject(e.data.error);
+      } else resolve(e.data);
+    };
+    const onError = (e) => {
+      done();
+      drop();
+      e.preventDefault?.();
+      reject({ message: e.message || 'the Draco worker failed' });
+    };
+    worker.addEventListener('message', onMessage);
+    worker.addEventListener('error', onError);
+    worker.postMessage({
+      id, bytes: copy,
+      script: new URL(DRACO3D_FILES.script, base).href, wasm: new URL(DRACO3D_FILES.wasm, base).href,
+    }, [copy]);
   });
-  if (!geometry.getIndex()) throw new Error(`${name}: a Draco point cloud (no triangles): DPs need a surface`);
-  const mesh = new THREE.Mesh(geometry);
-  return flattenObject(mesh);
+}
+
+/**
+ * A bare Draco mesh (.drc), decoded by draco3d. Returns { position, index, points }
+ * (points: the decoder's vertex count before welding).
+ */
+export async function loadDRC(bytes, name) {
+  let out;
+  try {
+    out = await dracoDecode(bytes);
+  } catch (e) {
+    if (e?.pointCloud) throw new Error(`${name}: a Draco point cloud (no triangles): DPs need a surface`);
+    throw new Error(`${name}: not a readable Draco file (${e?.message ?? e})`);
+  }
+  if (!out.index.length) throw new Error(`${name}: a Draco mesh without triangles: DPs need a surface`);
+  return { ...weldVertices(out.position, out.index), points: out.points };
 }
 
 /** { position, index } → binary little-endian PLY bytes. */
