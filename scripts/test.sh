@@ -11,3 +11,5 @@ cmake --build build/native-asan --target dpcore_tests
 build/native-asan/dpcore_tests --gtest_brief=1 --gtest_filter='DpFile*:DpCodec*:MeshReader*:PatchReader*'
 echo "== node tests (WebAssembly core, CLI, server)"
 node --test --test-concurrency=1 tests/
+echo "== screenshot tests (Playwright on SwiftShader; baselines in tests/screenshots/__snapshots__)"
+npx --no-install playwright test --reporter=list
