@@ -11,11 +11,12 @@
 // min and median wall time of a frame and, on Linux, the median CPU time a frame of
 // Chromium's GPU process (where SwiftShader rasterises): steadier than wall time when
 // other work shares the machine.
-import { existsSync, readFileSync, readdirSync } from 'node:fs';
+import { existsSync, mkdirSync } from 'node:fs';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
 import { startStaticServer, openRenderPage, isSceneName, parseSize, renderJobs, writePNG } from '../cli/render.js';
 import { compareImages } from '../cli/compare.js';
+import { gpuProcessCpuMs } from './gpu_process_time.js';
 
 const DEFAULT_CONFIGS = [
   // whole frames
@@ -78,6 +79,7 @@ if (values.quality) {
   if (values.model) list[0].model = values.model;
   const res = await renderJobs(list);
   const ref = { width, height, data: res[0].rgba };
+  if (values.out) mkdirSync(values.out, { recursive: true });
   if (values.out) await writePNG(path.join(values.out, 'reference.png'), width, height, res[0].rgba);
   const rows = [];
   for (let i = 0; i < configs.length; i++) {
@@ -94,34 +96,6 @@ if (values.quality) {
   }
   process.exit(0);
 }
-// CPU time (ms) used so far by Chromium's GPU process (SwiftShader runs there): unlike
-// wall time it hardly depends on what else the machine runs. Linux only; null elsewhere.
-function gpuProcessCpuMs(rootPid) {
-  try {
-    const tick = 10; // USER_HZ = 100 on Linux
-    const children = new Map();
-    for (const d of readdirSync('/proc')) {
-      if (!/^\d+$/.test(d)) continue;
-      try {
-        const st = readFileSync(`/proc/${d}/stat`, 'utf8');
-        const f = st.slice(st.lastIndexOf(')') + 2).split(' ');
-        children.set(Number(d), { ppid: Number(f[1]), cpu: (Number(f[11]) + Number(f[12])) * tick });
-      } catch { /* gone */ }
-    }
-    let total = 0, found = false;
-    for (const [pid, info] of children) {
-      let p = info.ppid, isDesc = false;
-      for (let k = 0; k < 8 && p; k++) { if (p === rootPid) { isDesc = true; break; } p = children.get(p)?.ppid; }
-      if (!isDesc) continue;
-      const cmd = readFileSync(`/proc/${pid}/cmdline`, 'utf8');
-      if (cmd.includes('--type=gpu-process')) { total += info.cpu; found = true; }
-    }
-    return found ? total : null;
-  } catch {
-    return null;
-  }
-}
-
 const server = await startStaticServer(extra);
 const { browser, page, errors } = await openRenderPage(server.url);
 try {
