@@ -14,7 +14,11 @@ namespace {
 constexpr size_t kNearest = 8;  // candidates tried before a search of the full radius
 constexpr size_t kNone = std::numeric_limits<size_t>::max();
 constexpr int kRepairRounds = 4;
-constexpr double kRadiusSafety = 1.5;
+// Pieces count as discs of twice their radius: the radius is first-order, and rendering
+// sees the rectangles from the eye, not along their normals. Measured on the rendered
+// simplified bunny: 1.5 left 12 background pixels inside the silhouette, 2.0 leaves 1 on
+// its border (and the unsimplified teapot none).
+constexpr double kRadiusSafety = 2.0;
 
 // How deep y lies in r_p: 0 at the centre, 1 on the border.
 double depth_in(const DifferentialPoint& p, const Vec3& y) {
