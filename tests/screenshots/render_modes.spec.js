@@ -1,5 +1,5 @@
 // Screenshot tests (Playwright, `npx playwright test`; not run by `node --test`): the DP
-// teapot (public/scenes/teapot.dp, 21,587 DPs) in every mode of web/render/render_page.html
+// teapot (public/scenes/teapot.dp: the simplified, fitted teapot, 19,891 DPs) in every mode of web/render/render_page.html
 // — dp, dp-exact, the splat baselines sp / rp / ep, the reference render of the source
 // patches, and the debug views — drawn by SwiftShader and compared pixel for pixel with the
 // baselines in __snapshots__ (refresh: `npx playwright test --update-snapshots`,
@@ -11,7 +11,7 @@ import { PNG } from 'pngjs';
 import { startStaticServer, renderInPage, MODES } from '../../cli/render.js';
 
 const W = 320, H = 240;
-const SCENE = { src: '/public/scenes/teapot.dp', dps: 21587 };
+const SCENE = { src: '/public/scenes/teapot.dp', dps: 19891 };
 const MODEL = { model: '/public/models/teapot.bpt', modelName: 'teapot.bpt' };
 // as `diffpoints render public/scenes/teapot.dp --up z --double-sided [--model teapot.bpt]`
 const COMMON = { width: W, height: H, up: 'z', doubleSided: true, frames: 0 };
