@@ -29,22 +29,28 @@ struct Piece {
 
 }  // namespace
 
-bool enclosed(const std::vector<DifferentialPoint>& dps, uint32_t p_index,
+bool enclosed(const std::vector<TangentRect>& rects, uint32_t p_index,
               const std::vector<uint32_t>& neighbours) {
   if (neighbours.empty()) return false;
-  const DifferentialPoint& p = dps[p_index];
+  // A hint to fetch both cache lines of every neighbour at once (they are scattered in memory
+  // on large meshes); nothing in WebAssembly, which has no prefetch.
+  for (uint32_t q : neighbours) {
+    __builtin_prefetch(&rects[q]);
+    __builtin_prefetch(&rects[q].frame.u);
+  }
+  const TangentRect& p = rects[p_index];
   const PrincipalFrame& fp = p.frame;
   std::array<Vec2, 8> points;
   for (int k = 0; k < 8; ++k) points[k] = Vec2(kPoints[k][0] * p.a, kPoints[k][1] * p.b);
 
-  std::vector<Piece> left, next;
-  left.reserve(16);
-  next.reserve(16);
+  // Reused: the simplification calls this once a pop, and allocating would dominate.
+  thread_local std::vector<Piece> left, next;
+  left.clear();
   for (int s = 0; s < 8; ++s) left.push_back({s, 0.0, 1.0});
   unsigned alive = 0xff;  // bit s: segment s has pieces left
 
   for (uint32_t q_index : neighbours) {
-    const DifferentialPoint& q = dps[q_index];
+    const TangentRect& q = rects[q_index];
     const PrincipalFrame& fq = q.frame;
     const double c = fp.n.dot(fq.n);
     if (c <= kMinCosine) continue;

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "differential_point.h"
+#include "tangent_rect.h"
 
 namespace dp {
 
@@ -16,7 +16,7 @@ namespace dp {
 // plane is near-parallel to n_p, or faces away, covers nothing. False for no neighbours.
 // The rectangles are used as given: the simplification passes them scaled down
 // (simplify.h, shrink_rectangles).
-bool enclosed(const std::vector<DifferentialPoint>& dps, uint32_t p,
+bool enclosed(const std::vector<TangentRect>& rects, uint32_t p,
               const std::vector<uint32_t>& neighbours);
 
 }  // namespace dp

@@ -27,12 +27,13 @@ std::vector<std::vector<uint32_t>> grid_neighbours(const std::vector<Differentia
   std::vector<std::vector<uint32_t>> out(dps.size());
   for (size_t k = 0; k < dps.size(); ++k) {
     const SampleSource& s = dps[k].src;
+    const TangentRect rk(dps[k]);
     for (int di = -ring; di <= ring; ++di) {
       for (int dj = -ring; dj <= ring; ++dj) {
         const int i = s.i + di, j = s.j + dj;
         if ((di == 0 && dj == 0) || i < 0 || i >= grid || j < 0 || j >= grid) continue;
         const int64_t q = at[cell(s.patch, i, j)];
-        if (q >= 0 && overlaps(dps[k], dps[size_t(q)])) out[k].push_back(uint32_t(q));
+        if (q >= 0 && overlaps(rk, TangentRect(dps[size_t(q)]))) out[k].push_back(uint32_t(q));
       }
     }
   }
@@ -45,9 +46,11 @@ std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<Differentia
     throw std::invalid_argument("mesh_neighbours: " + std::to_string(dps.size()) + " DPs for " +
                                 std::to_string(mesh.n_vertices()) + " vertices");
   std::vector<std::vector<uint32_t>> out(dps.size());
-  for (auto vh : mesh.vertices())
+  for (auto vh : mesh.vertices()) {
+    const TangentRect rv(dps[vh.idx()]);
     for (auto w : mesh.vv_range(vh))
-      if (w != vh && overlaps(dps[vh.idx()], dps[w.idx()])) out[vh.idx()].push_back(uint32_t(w.idx()));
+      if (w != vh && overlaps(rv, TangentRect(dps[w.idx()]))) out[vh.idx()].push_back(uint32_t(w.idx()));
+  }
   return out;
 }
 

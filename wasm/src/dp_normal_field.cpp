@@ -10,7 +10,7 @@ namespace {
 constexpr double kSeriesBelow = 1e-4;
 }  // namespace
 
-Vec3 normal_field(const PrincipalFrame& f, double s1, double s2) {
+Vec3 normal_field(const PrincipalFrame& f, double s1, double s2) noexcept {
   const double r = std::sqrt(s1 * s1 + s2 * s2);
   if (r == 0.0) return f.n;
   const double w = std::clamp((f.ku * s1 * s1 + f.kv * s2 * s2) / r, -1.0, 1.0);
@@ -19,7 +19,7 @@ Vec3 normal_field(const PrincipalFrame& f, double s1, double s2) {
   return (f.n - arc_ratio * (f.ku * s1 * f.u + f.kv * s2 * f.v)).normalized();
 }
 
-Vec3 normal_field_at(const DifferentialPoint& p, const Vec3& y) {
+Vec3 normal_field_at(const TangentRect& p, const Vec3& y) noexcept {
   const Vec3 d = y - p.x;
   return normal_field(p.frame, d.dot(p.frame.u), d.dot(p.frame.v));
 }

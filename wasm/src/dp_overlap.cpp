@@ -4,7 +4,7 @@
 
 namespace dp {
 
-bool overlap_test(const DifferentialPoint& a, const DifferentialPoint& b) {
+bool overlap_test(const TangentRect& a, const TangentRect& b) noexcept {
   using Vec2 = Eigen::Vector2d;
   const PrincipalFrame& fa = a.frame;
   const PrincipalFrame& fb = b.frame;
@@ -27,7 +27,7 @@ bool overlap_test(const DifferentialPoint& a, const DifferentialPoint& b) {
   return false;
 }
 
-bool overlaps(const DifferentialPoint& a, const DifferentialPoint& b) {
+bool overlaps(const TangentRect& a, const TangentRect& b) noexcept {
   // Orthographic projection only brings points closer, so r_a projected onto τ_b lies within
   // its half-diagonal of the projected centre. When the centres are further apart than both
   // half-diagonals in both tangent planes, neither test can succeed: a cheap way out for the

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "differential_point.h"
+#include "tangent_rect.h"
 
 namespace dp {
 
@@ -13,7 +13,7 @@ namespace dp {
 // rectangle |x| <= half.x, |y| <= half.y (boundary included); false where it misses.
 // Inline: the enclosure test calls it millions of times.
 inline bool clip_to_rectangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& p1,
-                              const Eigen::Vector2d& half, double& t0, double& t1) {
+                              const Eigen::Vector2d& half, double& t0, double& t1) noexcept {
   t0 = 0.0;
   t1 = 1.0;
   for (int axis = 0; axis < 2; ++axis) {
@@ -31,11 +31,13 @@ inline bool clip_to_rectangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& 
 }
 
 // OverlapTest(a, b): projected orthographically onto the tangent plane of b, the centre of a
-// or an edge of r_a (which holds the corners) meets r_b. Not symmetric.
-bool overlap_test(const DifferentialPoint& a, const DifferentialPoint& b);
+// or an edge of r_a (which holds the corners) meets r_b. Not symmetric. The tests here are
+// noexcept: with C++ exceptions on, WebAssembly calls anything that may throw through a
+// JavaScript trampoline, which costs more than the test.
+bool overlap_test(const TangentRect& a, const TangentRect& b) noexcept;
 
 // Overlaps(a, b) = OverlapTest(a, b) || OverlapTest(b, a): the paper's stand-in for
 // O(a) ∩ O(b) ≠ ∅, taking each tangent plane in turn as the surface. Symmetric.
-bool overlaps(const DifferentialPoint& a, const DifferentialPoint& b);
+bool overlaps(const TangentRect& a, const TangentRect& b) noexcept;
 
 }  // namespace dp

@@ -6,15 +6,15 @@
 
 namespace dp {
 
-double redundancy_term(const DifferentialPoint& p, const DifferentialPoint& q) {
+double redundancy_term(const TangentRect& p, const TangentRect& q) noexcept {
   return std::abs(q.frame.n.dot(normal_field_at(p, q.x))) +
          std::abs(p.frame.n.dot(normal_field_at(q, p.x)));
 }
 
-double redundancy(const std::vector<DifferentialPoint>& dps, uint32_t p,
+double redundancy(const std::vector<TangentRect>& rects, uint32_t p,
                   const std::vector<uint32_t>& neighbours) {
   double sum = 0.0;
-  for (uint32_t q : neighbours) sum += redundancy_term(dps[p], dps[q]);
+  for (uint32_t q : neighbours) sum += redundancy_term(rects[p], rects[q]);
   return redundancy(sum, neighbours.size());
 }
 

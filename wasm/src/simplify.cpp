@@ -15,84 +15,91 @@ namespace dp {
 namespace {
 
 // A binary max-heap of DP indices keyed by R, with the position of every index so a key can
-// change in place. Equal keys pop the smaller index first, so the order is deterministic.
+// change in place. Equal keys pop the smaller order[i] first, so the order is deterministic.
+// Each slot holds its key, so sifting reads the heap array alone.
 class IndexedMaxHeap {
  public:
-  explicit IndexedMaxHeap(std::vector<double> keys) : key_(std::move(keys)), pos_(key_.size()) {
-    heap_.resize(key_.size());
-    for (uint32_t i = 0; i < heap_.size(); ++i) heap_[i] = i, pos_[i] = int64_t(i);
+  IndexedMaxHeap(const std::vector<double>& keys, const std::vector<uint32_t>& order)
+      : heap_(keys.size()), pos_(keys.size()) {
+    for (uint32_t i = 0; i < heap_.size(); ++i) place(i, {keys[i], i, order[i]});
     for (size_t k = heap_.size() / 2; k-- > 0;) down(k);
   }
   bool empty() const { return heap_.empty(); }
   bool contains(uint32_t i) const { return pos_[i] >= 0; }
   uint32_t pop() {
-    const uint32_t top = heap_[0];
-    place(0, heap_.back());
+    const uint32_t top = heap_[0].id;
+    heap_[0] = heap_.back();
     heap_.pop_back();
     pos_[top] = -1;
     if (!heap_.empty()) down(0);
     return top;
   }
   void update(uint32_t i, double key) {
-    const double old = key_[i];
-    key_[i] = key;
+    Slot& slot = heap_[size_t(pos_[i])];
+    const double old = slot.key;
+    slot.key = key;
     if (key > old) up(size_t(pos_[i]));
     else down(size_t(pos_[i]));
   }
 
  private:
-  bool before(uint32_t x, uint32_t y) const {
-    return key_[x] > key_[y] || (key_[x] == key_[y] && x < y);
+  struct Slot {
+    double key;
+    uint32_t id;
+    uint32_t order;
+  };
+  static bool before(const Slot& x, const Slot& y) {
+    return x.key > y.key || (x.key == y.key && x.order < y.order);
   }
-  void place(size_t k, uint32_t i) {
-    heap_[k] = i;
-    pos_[i] = int64_t(k);
+  void place(size_t k, const Slot& slot) {
+    heap_[k] = slot;
+    pos_[slot.id] = int32_t(k);
   }
   void up(size_t k) {
-    const uint32_t i = heap_[k];
-    while (k > 0 && before(i, heap_[(k - 1) / 2])) {
+    const Slot slot = heap_[k];
+    while (k > 0 && before(slot, heap_[(k - 1) / 2])) {
       place(k, heap_[(k - 1) / 2]);
       k = (k - 1) / 2;
     }
-    place(k, i);
+    place(k, slot);
   }
   void down(size_t k) {
-    const uint32_t i = heap_[k];
+    const Slot slot = heap_[k];
     for (;;) {
       size_t child = 2 * k + 1;
       if (child >= heap_.size()) break;
       if (child + 1 < heap_.size() && before(heap_[child + 1], heap_[child])) ++child;
-      if (!before(heap_[child], i)) break;
+      if (!before(heap_[child], slot)) break;
       place(k, heap_[child]);
       k = child;
     }
-    place(k, i);
+    place(k, slot);
   }
 
-  std::vector<double> key_;
-  std::vector<int64_t> pos_;  // −1 once popped
-  std::vector<uint32_t> heap_;
+  std::vector<Slot> heap_;
+  std::vector<int32_t> pos_;  // −1 once popped
 };
 
 // N(p): each member with its redundancy_term(p, q) next to it (one array: the sets are
 // scanned far more often than they change, and the scans are memory-bound), and the terms'
-// running sum, so R(p) after a change costs O(1).
+// running sum, so R(p) after a change costs O(1). `apart` remembers the DPs eq. 5 offered p
+// that do not overlap it: overlap is fixed, and the same pair is offered again and again.
 struct NeighbourSet {
   struct Entry {
     uint32_t id;
     float term;  // single precision is plenty for ordering a heap, and halves the scans
   };
   std::vector<Entry> entries;
+  std::vector<uint32_t> apart;
   double sum = 0.0;
   double redundancy() const { return dp::redundancy(sum, entries.size()); }
-  void add(uint32_t q, double term) {
-    entries.push_back({q, float(term)});
-    sum += entries.back().term;
+  void add(uint32_t q, float term) {
+    entries.push_back({q, term});
+    sum += term;
   }
-  void remove(uint32_t q) {
-    const auto it = std::find_if(entries.begin(), entries.end(), [q](const Entry& e) { return e.id == q; });
-    sum -= it->term;
-    *it = entries.back();
+  void remove_at(size_t k) {
+    sum -= entries[k].term;
+    entries[k] = entries.back();
     entries.pop_back();
   }
 };
@@ -107,63 +114,130 @@ struct PopCounter {
   }
 };
 
-// The greedy loop over one connected component of the neighbour graph.
-std::vector<uint32_t> simplify_connected(const std::vector<DifferentialPoint>& dps,
-                                         std::vector<std::vector<uint32_t>> neighbours,
-                                         PopCounter& pops) {
-  const size_t n = dps.size();
-  std::vector<NeighbourSet> sets(n);
-  std::vector<double> keys(n);
-  for (uint32_t p = 0; p < n; ++p) {
+// The greedy loop over one connected component of the neighbour graph; equal keys pop the
+// smaller order[p] first.
+class GreedyLoop {
+ public:
+  GreedyLoop(const std::vector<TangentRect>& rects, std::vector<std::vector<uint32_t>> neighbours,
+             const std::vector<uint32_t>& order);
+  bool done() const { return heap_.empty(); }
+  void pop();
+  std::vector<uint32_t> kept;  // in pop order
+
+ private:
+  static IndexedMaxHeap initial_sets(const std::vector<TangentRect>& rects,
+                                     std::vector<std::vector<uint32_t>>& neighbours,
+                                     const std::vector<uint32_t>& order,
+                                     std::vector<NeighbourSet>& sets);
+  void delete_dp(uint32_t p);
+
+  const std::vector<TangentRect>& rects_;
+  std::vector<NeighbourSet> sets_;
+  IndexedMaxHeap heap_;
+  // mark_[r] == stamp_: r is in N(q1) or q1's `apart` just scanned, so eq. 5 skips it in O(1).
+  std::vector<uint32_t> mark_;
+  uint32_t stamp_ = 0;
+  std::vector<uint32_t> np_;     // N(p) of the DP just popped
+  std::vector<uint32_t> split_;  // N(p) again, the DPs still in the heap first
+};
+
+GreedyLoop::GreedyLoop(const std::vector<TangentRect>& rects, std::vector<std::vector<uint32_t>> neighbours,
+                       const std::vector<uint32_t>& order)
+    : rects_(rects),
+      sets_(rects.size()),
+      heap_(initial_sets(rects, neighbours, order, sets_)),
+      mark_(rects.size(), 0) {}
+
+IndexedMaxHeap GreedyLoop::initial_sets(const std::vector<TangentRect>& rects,
+                                        std::vector<std::vector<uint32_t>>& neighbours,
+                                        const std::vector<uint32_t>& order,
+                                        std::vector<NeighbourSet>& sets) {
+  std::vector<double> keys(rects.size());
+  for (uint32_t p = 0; p < rects.size(); ++p) {
     sets[p].entries.reserve(neighbours[p].size());
-    for (uint32_t q : neighbours[p]) sets[p].add(q, redundancy_term(dps[p], dps[q]));
+    for (uint32_t q : neighbours[p]) {
+      // The term is symmetric (a sum of the same two values), so N(q) has it when q < p.
+      const auto& back = sets[q].entries;
+      const auto it = q < p ? std::find_if(back.begin(), back.end(), [p](const auto& e) { return e.id == p; })
+                            : back.end();
+      sets[p].add(q, it != back.end() ? it->term : float(redundancy_term(rects[p], rects[q])));
+    }
     neighbours[p] = {};
     keys[p] = sets[p].redundancy();
   }
-  IndexedMaxHeap heap(std::move(keys));
+  return IndexedMaxHeap(keys, order);
+}
 
-  // mark[r] == stamp: r is in the set just scanned, so eq. 5 tests membership in O(1).
-  std::vector<uint32_t> mark(n, 0);
-  uint32_t stamp = 0;
-  std::vector<uint32_t> kept;
-  std::vector<uint32_t> np;                 // N(p) of the DP just popped
-  std::vector<uint32_t> live, out_of_heap;  // N(p) split: still in the heap or not
-  while (!heap.empty()) {
-    const uint32_t p = heap.pop();
-    pops.pop();
-    np.clear();
-    for (const NeighbourSet::Entry& e : sets[p].entries) np.push_back(e.id);
-    sets[p] = NeighbourSet();
-    if (!enclosed(dps, p, np)) {
-      kept.push_back(p);
-      continue;
+// One pop, out of line: WebAssembly engines switch to optimised code on a function's next
+// call (V8 has no on-stack replacement for it), so the work lives in a function called once
+// a pop rather than in one long loop.
+[[gnu::noinline]] void GreedyLoop::pop() {
+  const uint32_t p = heap_.pop();
+  np_.clear();
+  for (const NeighbourSet::Entry& e : sets_[p].entries) np_.push_back(e.id);
+  sets_[p] = NeighbourSet();
+  if (enclosed(rects_, p, np_)) delete_dp(p);
+  else kept.push_back(p);
+}
+
+// eq. 5: p leaves its neighbours' sets, and overlapping neighbours of p become each other's
+// neighbours.
+void GreedyLoop::delete_dp(uint32_t p) {
+  // A popped DP's own set is never read again (kept ones are read as members of others'
+  // sets), so only the sets of DPs still in the heap, split_[0, live), are kept up to date.
+  split_.clear();
+  for (uint32_t q : np_)
+    if (heap_.contains(q)) split_.push_back(q);
+  const size_t live = split_.size();
+  for (uint32_t q : np_)
+    if (!heap_.contains(q)) split_.push_back(q);
+  // Hints to fetch the sets about to be scanned (nothing in WebAssembly, which has no prefetch).
+  for (size_t i = 0; i < live; ++i) __builtin_prefetch(&sets_[split_[i]]);
+  // Each pair with a live member is looked at once, from the set of that member (the first
+  // one's if both are live).
+  for (size_t i = 0; i < live; ++i) {
+    const uint32_t q1 = split_[i];
+    NeighbourSet& s1 = sets_[q1];
+    if (i + 1 < live) {
+      __builtin_prefetch(sets_[split_[i + 1]].entries.data());
+      __builtin_prefetch(sets_[split_[i + 1]].apart.data());
     }
-    // A popped DP's own set is never read again (kept ones are read as members of others'
-    // sets), so only the sets of DPs still in the heap are kept up to date.
-    live.clear();
-    out_of_heap.clear();
-    for (uint32_t q : np) (heap.contains(q) ? live : out_of_heap).push_back(q);
-    // eq. 5: p leaves its neighbours' sets, and overlapping neighbours of p become each
-    // other's neighbours. Each pair with a live member is looked at once, from the set of
-    // that member (the first one's if both are live).
-    for (size_t i = 0; i < live.size(); ++i) {
-      NeighbourSet& s1 = sets[live[i]];
-      s1.remove(p);
-      ++stamp;
-      for (const NeighbourSet::Entry& e : s1.entries) mark[e.id] = stamp;
-      const auto join = [&](uint32_t q2, bool q2_live) {
-        if (mark[q2] == stamp || !overlaps(dps[live[i]], dps[q2])) return;
-        const double term = redundancy_term(dps[live[i]], dps[q2]);
-        s1.add(q2, term);
-        if (q2_live) sets[q2].add(live[i], term);
-      };
-      for (size_t j = i + 1; j < live.size(); ++j) join(live[j], true);
-      for (uint32_t q2 : out_of_heap) join(q2, false);
+    // Locals: the stores into mark could alias members of the same type.
+    uint32_t* const mark = mark_.data();
+    const uint32_t stamp = ++stamp_;
+    size_t at_p = 0;
+    for (size_t k = 0; k < s1.entries.size(); ++k) {
+      const uint32_t id = s1.entries[k].id;
+      mark[id] = stamp;
+      if (id == p) at_p = k;
     }
-    for (uint32_t q : live) heap.update(q, sets[q].redundancy());
+    s1.remove_at(at_p);
+    for (uint32_t r : s1.apart) mark[r] = stamp;
+    for (size_t j = i + 1; j < split_.size(); ++j) {
+      const uint32_t q2 = split_[j];
+      if (mark[q2] == stamp) continue;
+      if (!overlaps(rects_[q1], rects_[q2])) {
+        s1.apart.push_back(q2);
+        if (j < live) sets_[q2].apart.push_back(q1);
+        continue;
+      }
+      const float term = float(redundancy_term(rects_[q1], rects_[q2]));
+      s1.add(q2, term);
+      if (j < live) sets_[q2].add(q1, term);
+    }
   }
-  std::sort(kept.begin(), kept.end());
-  return kept;
+  for (size_t i = 0; i < live; ++i) heap_.update(split_[i], sets_[split_[i]].redundancy());
+}
+
+std::vector<uint32_t> simplify_connected(const std::vector<TangentRect>& rects,
+                                         std::vector<std::vector<uint32_t>> neighbours,
+                                         const std::vector<uint32_t>& order, PopCounter& pops) {
+  GreedyLoop loop(rects, std::move(neighbours), order);
+  while (!loop.done()) {
+    loop.pop();
+    pops.pop();
+  }
+  return std::move(loop.kept);
 }
 
 }  // namespace
@@ -180,9 +254,10 @@ std::vector<DifferentialPoint> shrink_rectangles(const std::vector<DifferentialP
 
 // Deletions only ever join neighbours of one DP (eq. 5), so DPs of different components of
 // the initial neighbour graph never meet: each component is simplified on its own, with a
-// working set that stays in cache (a teapot patch, not the whole teapot). The result is that
-// of one heap over all DPs: local indices keep the global order, so equal keys still pop
-// the lower index first.
+// working set that stays in cache (a teapot patch, not the whole teapot). Its DPs are
+// numbered in breadth-first order from the first, so neighbours sit close in memory (a mesh's
+// own vertex order scatters them). The result is that of one heap over all DPs: equal keys
+// still pop the lower index of `dps` first.
 std::vector<uint32_t> simplify(const std::vector<DifferentialPoint>& dps,
                                std::vector<std::vector<uint32_t>> neighbours,
                                const SimplifyProgress& progress) {
@@ -203,16 +278,15 @@ std::vector<uint32_t> simplify(const std::vector<DifferentialPoint>& dps,
           local[q] = 0;
           members.push_back(q);
         }
-    std::sort(members.begin(), members.end());
-    std::vector<DifferentialPoint> part(members.size());
+    std::vector<TangentRect> part(members.size());
     std::vector<std::vector<uint32_t>> part_neighbours(members.size());
     for (uint32_t k = 0; k < members.size(); ++k) local[members[k]] = k;
     for (uint32_t k = 0; k < members.size(); ++k) {
-      part[k] = dps[members[k]];
+      part[k] = TangentRect(dps[members[k]]);
       part_neighbours[k] = std::move(neighbours[members[k]]);
       for (uint32_t& q : part_neighbours[k]) q = local[q];
     }
-    for (uint32_t k : simplify_connected(part, std::move(part_neighbours), pops)) kept.push_back(members[k]);
+    for (uint32_t k : simplify_connected(part, std::move(part_neighbours), members, pops)) kept.push_back(members[k]);
   }
   if (progress) progress(dps.size(), dps.size());
   std::sort(kept.begin(), kept.end());

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numeric>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "analytic_meshes.h"
@@ -23,6 +24,7 @@
 #include "patch_readers.h"
 #include "rectangle_size.h"
 #include "redundancy.h"
+#include "tangent_rect.h"
 
 namespace dp {
 namespace {
@@ -44,6 +46,12 @@ DifferentialPoint make_dp(const Vec3& x, const Vec3& n, const Vec3& u, double ku
 
 DifferentialPoint flat_dp(double x, double y, double a, double b) {
   return make_dp(Vec3(x, y, 0), Vec3::UnitZ(), Vec3::UnitX(), 0, 0, a, b);
+}
+
+TangentRect rect(const DifferentialPoint& d) { return TangentRect(d); }
+
+std::vector<TangentRect> tangent_rects(const std::vector<DifferentialPoint>& dps) {
+  return std::vector<TangentRect>(dps.begin(), dps.end());
 }
 
 // A grid × grid sampling of the square [0, (grid−1)·h]² in z = 0 as patch `patch`, shifted by
@@ -181,7 +189,7 @@ TEST(DpNormalField, WorldSpaceFollowsTheFrame) {
   const Vec3 y = p.x + 0.1 * p.frame.u + 0.05 * p.frame.v + 0.3 * p.frame.n;  // off-plane part ignored
   const Vec3 local = normal_field(PrincipalFrame{Vec3::UnitZ(), Vec3::UnitX(), Vec3::UnitY(), -1.0, -0.2}, 0.1, 0.05);
   const Vec3 world = local.x() * p.frame.u + local.y() * p.frame.v + local.z() * p.frame.n;
-  EXPECT_NEAR((normal_field_at(p, y) - world).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((normal_field_at(rect(p), y) - world).norm(), 0.0, 1e-14);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -189,19 +197,40 @@ TEST(DpNormalField, WorldSpaceFollowsTheFrame) {
 
 TEST(SimplifyRedundancy, OneOnAPlaneLowerWhereCurvatureIsWrong) {
   std::vector<DifferentialPoint> dps = {flat_dp(0, 0, 1, 1), flat_dp(0.1, 0, 1, 1), flat_dp(0, -0.1, 1, 1)};
-  EXPECT_EQ(redundancy(dps, 0, {1, 2}), 1.0);
-  EXPECT_EQ(redundancy(dps, 0, {}), 0.0);
+  EXPECT_EQ(redundancy(tangent_rects(dps), 0, {1, 2}), 1.0);
+  EXPECT_EQ(redundancy(tangent_rects(dps), 0, {}), 0.0);
   // Unit sphere: neighbours 0.1 away, exact normals — high, and higher than with p's
   // curvature wrongly zero.
   const Vec3 n1 = Vec3(0.1, 0, 1).normalized(), n2 = Vec3(0, -0.1, 1).normalized();
   std::vector<DifferentialPoint> sphere = {make_dp(Vec3::UnitZ(), Vec3::UnitZ(), Vec3::UnitX(), -1, -1, 1, 1),
                                            make_dp(n1, n1, Vec3::UnitX(), -1, -1, 1, 1),
                                            make_dp(n2, n2, Vec3::UnitX(), -1, -1, 1, 1)};
-  const double r = redundancy(sphere, 0, {1, 2});
+  const double r = redundancy(tangent_rects(sphere), 0, {1, 2});
   EXPECT_GT(r, 0.99999);
   sphere[0].frame.ku = sphere[0].frame.kv = 0.0;
-  EXPECT_LT(redundancy(sphere, 0, {1, 2}), r - 1e-3);
-  EXPECT_NEAR(redundancy_term(sphere[0], sphere[1]), redundancy_term(sphere[1], sphere[0]), 1e-15);
+  EXPECT_LT(redundancy(tangent_rects(sphere), 0, {1, 2}), r - 1e-3);
+  // The two halves of the term swap places: the sum is the same to the last bit, which the
+  // simplification relies on to compute each pair's term once.
+  EXPECT_EQ(redundancy_term(rect(sphere[0]), rect(sphere[1])), redundancy_term(rect(sphere[1]), rect(sphere[0])));
+}
+
+// ---------------------------------------------------------------------------------------
+// The simplification's copy of a DP
+
+TEST(TangentRect, SameDoublesTheCheapTestsInOneCacheLine) {
+  DifferentialPoint d = make_dp(Vec3(1, 2, 3), Vec3(0, 1, 1), Vec3(1, 0, 0), -2.0, 0.5, 0.3, 0.2);
+  const TangentRect r(d);
+  EXPECT_EQ(r.x, d.x);
+  EXPECT_EQ(r.frame.n, d.frame.n);
+  EXPECT_EQ(r.frame.u, d.frame.u);
+  EXPECT_EQ(r.frame.v, d.frame.v);
+  EXPECT_EQ(r.frame.ku, d.frame.ku);
+  EXPECT_EQ(r.frame.kv, d.frame.kv);
+  EXPECT_EQ(r.a, d.a);
+  EXPECT_EQ(r.b, d.b);
+  const auto offset = [&](const void* field) { return reinterpret_cast<const char*>(field) - reinterpret_cast<const char*>(&r); };
+  EXPECT_LE(offset(&r.frame.n) + ptrdiff_t(sizeof(Vec3)), 64);  // a, b, x, n: the overlap early-out
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(tangent_rects({d, d}).data()) % 64, 0u);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -222,25 +251,25 @@ TEST(DpOverlap, ClipSegmentToRectangle) {
 }
 
 TEST(DpOverlap, CentreCornerAndEdgeCases) {
-  const DifferentialPoint b = flat_dp(0, 0, 1, 1);
-  EXPECT_FALSE(overlaps(b, flat_dp(2.5, 0, 1, 1)));   // apart
-  EXPECT_TRUE(overlaps(b, flat_dp(1.9, 1.9, 1, 1)));  // corners only
+  const TangentRect b = rect(flat_dp(0, 0, 1, 1));
+  EXPECT_FALSE(overlaps(b, rect(flat_dp(2.5, 0, 1, 1))));   // apart
+  EXPECT_TRUE(overlaps(b, rect(flat_dp(1.9, 1.9, 1, 1))));  // corners only
   // Rotated 45° about n, centre (2.3, 0): only its corner (2.3 − 1.41, 0) pokes into b.
-  const DifferentialPoint diamond = make_dp(Vec3(2.3, 0, 0), Vec3::UnitZ(), Vec3(1, 1, 0), 0, 0, 1, 1);
+  const TangentRect diamond = rect(make_dp(Vec3(2.3, 0, 0), Vec3::UnitZ(), Vec3(1, 1, 0), 0, 0, 1, 1));
   EXPECT_TRUE(overlap_test(diamond, b));
   // A long thin bar across b: its centre and corners are outside, an edge crosses.
-  const DifferentialPoint bar = make_dp(Vec3(0, 1.5, 0), Vec3::UnitZ(), Vec3::UnitY(), 0, 0, 3, 0.1);
+  const TangentRect bar = rect(make_dp(Vec3(0, 1.5, 0), Vec3::UnitZ(), Vec3::UnitY(), 0, 0, 3, 0.1));
   EXPECT_TRUE(overlap_test(bar, b));
   // Tilted 80° out of b's plane: its projection onto τ_b is a thin sliver.
-  const DifferentialPoint steep = make_dp(Vec3(1.3, 0, 0), Vec3(std::sin(1.4), 0, std::cos(1.4)), Vec3::UnitY(), 0, 0, 1, 1);
+  const TangentRect steep = rect(make_dp(Vec3(1.3, 0, 0), Vec3(std::sin(1.4), 0, std::cos(1.4)), Vec3::UnitY(), 0, 0, 1, 1));
   EXPECT_FALSE(overlap_test(steep, b));
 }
 
 // OverlapTest is one-sided: a small b deep inside a big a, away from a's centre, meets no
 // edge of r_a and does not hold a's centre; Overlaps catches it from b's side.
 TEST(DpOverlap, SymmetricThoughTheTestIsNot) {
-  const DifferentialPoint big = flat_dp(0, 0, 3, 3);
-  const DifferentialPoint small = flat_dp(2, 2, 0.3, 0.3);
+  const TangentRect big = rect(flat_dp(0, 0, 3, 3));
+  const TangentRect small = rect(flat_dp(2, 2, 0.3, 0.3));
   EXPECT_FALSE(overlap_test(big, small));
   EXPECT_TRUE(overlap_test(small, big));
   EXPECT_TRUE(overlaps(big, small));
@@ -249,8 +278,8 @@ TEST(DpOverlap, SymmetricThoughTheTestIsNot) {
   std::uniform_real_distribution<double> u(-1, 1);
   int both = 0;
   for (int k = 0; k < 2000; ++k) {
-    const DifferentialPoint p = make_dp(Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), 2), Vec3(u(rng), u(rng), u(rng)), 0, 0, 0.2 + 0.5 * std::abs(u(rng)), 0.2 + 0.5 * std::abs(u(rng)));
-    const DifferentialPoint q = make_dp(Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), 2), Vec3(u(rng), u(rng), u(rng)), 0, 0, 0.2 + 0.5 * std::abs(u(rng)), 0.2 + 0.5 * std::abs(u(rng)));
+    const TangentRect p = rect(make_dp(Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), 2), Vec3(u(rng), u(rng), u(rng)), 0, 0, 0.2 + 0.5 * std::abs(u(rng)), 0.2 + 0.5 * std::abs(u(rng))));
+    const TangentRect q = rect(make_dp(Vec3(u(rng), u(rng), u(rng)), Vec3(u(rng), u(rng), 2), Vec3(u(rng), u(rng), u(rng)), 0, 0, 0.2 + 0.5 * std::abs(u(rng)), 0.2 + 0.5 * std::abs(u(rng))));
     ASSERT_EQ(overlaps(p, q), overlaps(q, p));
     both += overlaps(p, q);
   }
@@ -262,8 +291,8 @@ TEST(DpOverlap, SymmetricThoughTheTestIsNot) {
 // Enclosed (Fig. 5)
 
 TEST(DpEnclosure, FourBigNeighboursEncloseOneMissingDoesNot) {
-  std::vector<DifferentialPoint> dps = {flat_dp(0, 0, 1, 1), flat_dp(1, 1, 1.2, 1.2), flat_dp(-1, 1, 1.2, 1.2),
-                                        flat_dp(-1, -1, 1.2, 1.2), flat_dp(1, -1, 1.2, 1.2)};
+  std::vector<TangentRect> dps = tangent_rects({flat_dp(0, 0, 1, 1), flat_dp(1, 1, 1.2, 1.2), flat_dp(-1, 1, 1.2, 1.2),
+                                                flat_dp(-1, -1, 1.2, 1.2), flat_dp(1, -1, 1.2, 1.2)});
   EXPECT_TRUE(enclosed(dps, 0, {1, 2, 3, 4}));
   EXPECT_TRUE(enclosed(dps, 0, {4, 2, 1, 3}));  // order does not matter
   for (uint32_t missing = 1; missing <= 4; ++missing) {
@@ -274,17 +303,17 @@ TEST(DpEnclosure, FourBigNeighboursEncloseOneMissingDoesNot) {
   }
   EXPECT_FALSE(enclosed(dps, 0, {}));
   // A neighbour facing away covers nothing, even when it is large.
-  dps.push_back(make_dp(Vec3::Zero(), -Vec3::UnitZ(), Vec3::UnitX(), 0, 0, 5, 5));
+  dps.push_back(rect(make_dp(Vec3::Zero(), -Vec3::UnitZ(), Vec3::UnitX(), 0, 0, 5, 5)));
   EXPECT_FALSE(enclosed(dps, 0, {5}));
-  dps.push_back(flat_dp(0, 0, 1, 1));  // a twin covers exactly
+  dps.push_back(rect(flat_dp(0, 0, 1, 1)));  // a twin covers exactly
   EXPECT_TRUE(enclosed(dps, 0, {6}));
 }
 
 // Two neighbours leaving a strip |x| < 0.05 open: the mid-line BF runs through it.
 TEST(DpEnclosure, SliverOnAMidLineIsSeen) {
-  const std::vector<DifferentialPoint> gap = {flat_dp(0, 0, 1, 1), flat_dp(1.05, 0, 1, 2), flat_dp(-1.05, 0, 1, 2)};
+  const std::vector<TangentRect> gap = tangent_rects({flat_dp(0, 0, 1, 1), flat_dp(1.05, 0, 1, 2), flat_dp(-1.05, 0, 1, 2)});
   EXPECT_FALSE(enclosed(gap, 0, {1, 2}));
-  const std::vector<DifferentialPoint> closed = {flat_dp(0, 0, 1, 1), flat_dp(0.95, 0, 1, 2), flat_dp(-0.95, 0, 1, 2)};
+  const std::vector<TangentRect> closed = tangent_rects({flat_dp(0, 0, 1, 1), flat_dp(0.95, 0, 1, 2), flat_dp(-0.95, 0, 1, 2)});
   EXPECT_TRUE(enclosed(closed, 0, {1, 2}));
 }
 
@@ -294,11 +323,11 @@ TEST(DpEnclosure, ProjectsAlongTheNormalOfP) {
   const double c = std::cos(M_PI / 3), s = std::sin(M_PI / 3);
   const DifferentialPoint p = flat_dp(0, 0, 1, 1);
   const auto tilted = [&](double b) { return make_dp(Vec3::Zero(), Vec3(0, -s, c), Vec3::UnitX(), 0, 0, 1.01, b); };
-  EXPECT_TRUE(enclosed({p, tilted(2.05)}, 0, {1}));
-  EXPECT_FALSE(enclosed({p, tilted(1.95)}, 0, {1}));
+  EXPECT_TRUE(enclosed(tangent_rects({p, tilted(2.05)}), 0, {1}));
+  EXPECT_FALSE(enclosed(tangent_rects({p, tilted(1.95)}), 0, {1}));
   // Near-parallel to n_p (85°): covers nothing however large.
   const DifferentialPoint grazing = make_dp(Vec3::Zero(), Vec3(0, -std::sin(1.484), std::cos(1.484)), Vec3::UnitX(), 0, 0, 100, 100);
-  EXPECT_FALSE(enclosed({p, grazing}, 0, {1}));
+  EXPECT_FALSE(enclosed(tangent_rects({p, grazing}), 0, {1}));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -455,6 +484,104 @@ std::string slurp(const std::string& path) {
   std::stringstream ss;
   ss << f.rdbuf();
   return ss.str();
+}
+
+// The greedy loop of §IV-C written plainly, as simplify() was before it was made fast: one
+// heap (a std::set) over all DPs, N(p) as lists with their terms, every pair eq. 5 offers
+// tested afresh and every term computed afresh. The running sums follow the same additions
+// and removals, so the keys, and with them the pops, are the same to the last bit.
+std::vector<uint32_t> plain_simplify(const std::vector<DifferentialPoint>& dps,
+                                     const std::vector<std::vector<uint32_t>>& neighbours) {
+  const std::vector<TangentRect> rects = tangent_rects(dps);
+  const size_t n = dps.size();
+  std::vector<std::vector<std::pair<uint32_t, float>>> sets(n);
+  std::vector<double> sum(n, 0.0), key(n);
+  const auto add = [&](uint32_t p, uint32_t q, float term) {
+    sets[p].push_back({q, term});
+    sum[p] += term;
+  };
+  const auto before = [](const std::pair<double, uint32_t>& x, const std::pair<double, uint32_t>& y) {
+    return x.first > y.first || (x.first == y.first && x.second < y.second);
+  };
+  std::set<std::pair<double, uint32_t>, decltype(before)> heap(before);
+  for (uint32_t p = 0; p < n; ++p) {
+    for (uint32_t q : neighbours[p]) add(p, q, float(redundancy_term(rects[p], rects[q])));
+    key[p] = redundancy(sum[p], sets[p].size());
+    heap.insert({key[p], p});
+  }
+  std::vector<bool> in_heap(n, true);
+  std::vector<uint32_t> kept;
+  while (!heap.empty()) {
+    const uint32_t p = heap.begin()->second;
+    heap.erase(heap.begin());
+    in_heap[p] = false;
+    std::vector<uint32_t> np;
+    for (const auto& e : sets[p]) np.push_back(e.first);
+    if (!enclosed(rects, p, np)) {
+      kept.push_back(p);
+      continue;
+    }
+    std::vector<uint32_t> live, out;
+    for (uint32_t q : np) (in_heap[q] ? live : out).push_back(q);
+    for (size_t i = 0; i < live.size(); ++i) {
+      const uint32_t q1 = live[i];
+      auto& s1 = sets[q1];
+      const auto at_p = std::find_if(s1.begin(), s1.end(), [p](const auto& e) { return e.first == p; });
+      sum[q1] -= at_p->second;
+      *at_p = s1.back();
+      s1.pop_back();
+      std::vector<uint32_t> offered(live.begin() + ptrdiff_t(i) + 1, live.end());
+      offered.insert(offered.end(), out.begin(), out.end());
+      for (uint32_t q2 : offered) {
+        if (std::find_if(s1.begin(), s1.end(), [q2](const auto& e) { return e.first == q2; }) != s1.end()) continue;
+        if (!overlaps(rects[q1], rects[q2])) continue;
+        const float term = float(redundancy_term(rects[q1], rects[q2]));
+        add(q1, q2, term);
+        if (in_heap[q2]) add(q2, q1, term);
+      }
+    }
+    for (uint32_t q : live) {
+      heap.erase({key[q], q});
+      key[q] = redundancy(sum[q], sets[q].size());
+      heap.insert({key[q], q});
+    }
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+// The fast loop (components apart, breadth-first numbering, pairs found apart remembered,
+// each initial term computed once) keeps exactly what the plain one keeps: on a plane, where
+// every key ties, on a sphere's six patches, on a mesh and on the teapot's 32 patches.
+TEST(Simplify, KeepsWhatThePlainLoopKeeps) {
+  const auto check = [](const std::vector<DifferentialPoint>& given, const auto& neighbours_of, const char* what) {
+    const std::vector<DifferentialPoint> dps = shrink_rectangles(given, kSimplifyShrink);
+    const std::vector<std::vector<uint32_t>> neighbours = neighbours_of(dps);
+    const std::vector<uint32_t> kept = simplify(dps, neighbours);
+    EXPECT_EQ(kept, plain_simplify(dps, neighbours)) << what;
+    EXPECT_LT(kept.size(), dps.size()) << what;
+  };
+  for (int ring : {1, 2}) {
+    check(plane_grid(15, 0.01, 0.04), [&](const auto& d) { return grid_neighbours(d, 15, ring); }, "plane");
+    const CubeSphere c = cube_sphere(1.0, 14, 0.02, 0.3);
+    check(c.dps, [&](const auto& d) { return grid_neighbours(d, c.grid, ring); }, "sphere");
+  }
+  const analytic::AnalyticMesh m = analytic::sphere(1.0, 1500, true);
+  std::vector<DifferentialPoint> mesh_dps;
+  for (size_t i = 0; i < m.exact.size(); ++i) {
+    const auto& x = m.mesh.point(TriMesh::VertexHandle(int(i)));
+    const Eigen::Vector2d ab = error_bound_extents(-1, -1, 0.02, 0.2);
+    mesh_dps.push_back(make_dp(Vec3(x[0], x[1], x[2]), m.exact[i].n, m.exact[i].dmax, -1, -1, ab[0], ab[1]));
+  }
+  check(mesh_dps, [&](const auto& d) { return mesh_neighbours(d, m.mesh); }, "mesh");
+
+  const std::string bytes = slurp(DP_MODELS_DIR "/teapot.bpt");
+  if (bytes.empty()) GTEST_SKIP() << "no teapot.bpt";
+  BuildOptions options;
+  options.grid = 16;
+  options.simplify = false;
+  const BuildResult build = build_differential_points(bytes, "teapot.bpt", options);
+  check(build.dps, [&](const auto& d) { return grid_neighbours(d, build.grid, 1); }, "teapot");
 }
 
 // The real thing at a small grid: every patch boundary, the collapsed lid tip and bottom

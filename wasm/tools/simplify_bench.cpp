@@ -1,10 +1,12 @@
 // Simplification benchmark (paper §IV-C, Table I): per model, DPs before and after
 // simplification, hole-freeness before and after (dense true-surface samples that no
 // rectangle covers), the time of each stage and the peak memory.
-//   simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] <model>...
+//   simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] [--ring R]
+//                  [--repeat K] <model>...
 // Parametric models are simplified twice: from 8 (ring 1) and from 24 (ring 2) initial grid
-// neighbours; meshes from the one-ring. Stage times are the thread's CPU time, which a busy
-// machine inflates less than wall time; the simplify stage includes the initial N(p).
+// neighbours, or only from ring R with --ring; meshes from the one-ring. Stage times are the
+// thread's CPU time, which a busy machine inflates less than wall time; the simplify stage
+// includes the initial N(p), and with --repeat it is the median of K runs.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -57,7 +59,13 @@ std::vector<dp::DifferentialPoint> subset(const std::vector<dp::DifferentialPoin
   return out;
 }
 
-void bench(const std::string& path, const dp::BuildOptions& options, double shrink) {
+double median(std::vector<double> xs) {
+  std::sort(xs.begin(), xs.end());
+  return xs[xs.size() / 2];
+}
+
+void bench(const std::string& path, const dp::BuildOptions& options, double shrink, int only_ring,
+           int repeat) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw dp::InputError(path + ": cannot open");
   std::stringstream buffer;
@@ -86,11 +94,19 @@ void bench(const std::string& path, const dp::BuildOptions& options, double shri
   const double coverage_ms = cpu_ms() - t;
 
   const bool parametric = build.kind == dp::SourceKind::Parametric;
-  for (int ring : parametric ? std::vector<int>{1, 2} : std::vector<int>{0}) {
-    t = cpu_ms();
-    const std::vector<uint32_t> kept = parametric ? dp::simplify_parametric(build.dps, build.grid, ring, shrink)
-                                                  : dp::simplify_mesh(build.dps, mesh, shrink);
-    const double simplify_ms = cpu_ms() - t;
+  const std::vector<int> rings = !parametric ? std::vector<int>{0}
+                                 : only_ring > 0 ? std::vector<int>{only_ring}
+                                                 : std::vector<int>{1, 2};
+  for (int ring : rings) {
+    std::vector<uint32_t> kept;
+    std::vector<double> times;
+    for (int r = 0; r < repeat; ++r) {
+      t = cpu_ms();
+      kept = parametric ? dp::simplify_parametric(build.dps, build.grid, ring, shrink)
+                        : dp::simplify_mesh(build.dps, mesh, shrink);
+      times.push_back(cpu_ms() - t);
+    }
+    const double simplify_ms = median(times);
     const std::vector<size_t> holes_after = dp::uncovered_samples(subset(build.dps, kept), dense);
     std::vector<size_t> opened;  // uncovered only after simplification
     std::set_difference(holes_after.begin(), holes_after.end(), holes_before.begin(), holes_before.end(),
@@ -110,6 +126,7 @@ int main(int argc, char** argv) {
   dp::BuildOptions options;
   options.simplify = false;  // simplified below, timed and checked on its own
   double shrink = dp::kSimplifyShrink;
+  int ring = 0, repeat = 1;
   std::vector<std::string> models;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -118,13 +135,16 @@ int main(int argc, char** argv) {
     else if (arg == "--eps" && has_value) options.eps = std::atof(argv[++i]);
     else if (arg == "--delta-fraction" && has_value) options.delta_fraction = std::atof(argv[++i]);
     else if (arg == "--shrink" && has_value) shrink = std::atof(argv[++i]);
+    else if (arg == "--ring" && has_value) ring = std::atoi(argv[++i]);
+    else if (arg == "--repeat" && has_value) repeat = std::max(1, std::atoi(argv[++i]));
     else if (arg.rfind("--", 0) == 0) {
       std::fprintf(stderr, "simplify_bench: unknown flag %s\n", arg.c_str());
       return 2;
     } else models.push_back(arg);
   }
   if (models.empty()) {
-    std::fprintf(stderr, "usage: simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] <model>...\n");
+    std::fprintf(stderr, "usage: simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] "
+                         "[--ring R] [--repeat K] <model>...\n");
     return 2;
   }
   std::printf("eps %g, delta %g x bbox diagonal, grid %d, shrink %g; holes: dense samples no "
@@ -136,7 +156,7 @@ int main(int argc, char** argv) {
   int status = 0;
   for (const std::string& model : models) {
     try {
-      bench(model, options, shrink);
+      bench(model, options, shrink, ring, repeat);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s\n", e.what());
       status = 1;
