@@ -80,7 +80,10 @@ function toGLB(gltfJson) {
 test('a dropped OBJ shows build progress by stage, then its DPs drawn', async () => {
   const { page, errors } = await freshPage();
   await dropFile(page, 'spot.obj', readFileSync(path.join(models, 'spot.obj')));
-  await page.waitForSelector('#status:not([hidden])', { timeout: 30000 });
+  // The status bar shows while the core works; a fast build may be done before a poll sees
+  // it, so either is fine here: the stages below come from what the bar was given.
+  await page.waitForFunction(() => !document.getElementById('status').hidden || window.diffpoints?.stats?.loads >= 2,
+    null, { timeout: 30000, polling: 20 });
   const s = await waitLoaded(page, 2);
   assert.equal(s.error, null);
   assert.equal(s.name, 'spot.dp');
