@@ -167,7 +167,7 @@ void build_mesh(std::string_view bytes, const std::string& name, const BuildOpti
     d.frame = frames[vh.idx()];
     d.src = {-1, vh.idx(), 0};
     const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, r.delta);
-    const Eigen::Vector2d edges = edge_midpoint_extents(mesh, vh, d.frame);
+    const Eigen::Vector2d edges = vertex_cell_extents(mesh, vh, d.frame);
     // §IV-B: the smallest rectangle holding both; the file stores it where it grew.
     d.a = std::max(bound[0], edges[0]);
     d.b = std::max(bound[1], edges[1]);

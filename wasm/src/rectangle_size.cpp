@@ -11,6 +11,15 @@ double principal_width(double k, double s, double delta) {
 }
 
 Vec3 to_eigen(const OpenMesh::Vec3d& p) { return {p[0], p[1], p[2]}; }
+
+// m − x after m + t·dir meets the tangent plane (y − x)·n = 0, at t = −(m − x)·n / (dir·n);
+// a direction within ~11.5° of the plane (|dir·n| <= 0.2·|dir|) projects orthogonally.
+Vec3 tangent_offset(const Vec3& x, const PrincipalFrame& frame, const Vec3& m, const Vec3& dir) {
+  const double dn = dir.dot(frame.n);
+  const double height = (m - x).dot(frame.n);
+  return std::abs(dn) > 0.2 * dir.norm() ? Vec3(m - (height / dn) * dir - x)
+                                         : Vec3(m - height * frame.n - x);
+}
 }  // namespace
 
 Eigen::Vector2d error_bound_extents(double ku, double kv, double eps, double delta) {
@@ -18,24 +27,26 @@ Eigen::Vector2d error_bound_extents(double ku, double kv, double eps, double del
   return {principal_width(ku, s, delta), principal_width(kv, s, delta)};
 }
 
-Eigen::Vector2d edge_midpoint_extents(const TriMesh& mesh, TriMesh::VertexHandle vertex,
-                                      const PrincipalFrame& frame) {
+Eigen::Vector2d vertex_cell_extents(const TriMesh& mesh, TriMesh::VertexHandle vertex,
+                                    const PrincipalFrame& frame) {
   const Vec3 x = to_eigen(mesh.point(vertex));
   Eigen::Vector2d extents = Eigen::Vector2d::Zero();
+  const auto hold = [&](const Vec3& m, const Vec3& dir) {
+    const Vec3 d = tangent_offset(x, frame, m, dir);
+    extents[0] = std::max(extents[0], std::abs(d.dot(frame.u)));
+    extents[1] = std::max(extents[1], std::abs(d.dot(frame.v)));
+  };
   for (auto heh : mesh.voh_range(vertex)) {
-    const Vec3 m = 0.5 * (x + to_eigen(mesh.point(mesh.to_vertex_handle(heh))));
     Vec3 dir = Vec3::Zero();
     for (auto h : {heh, mesh.opposite_halfedge_handle(heh)}) {
       if (!mesh.is_boundary(h)) dir += to_eigen(mesh.normal(mesh.face_handle(h)));
     }
-    // Along dir, m + t·dir meets the plane (y − x)·n = 0 at t = −(m − x)·n / (dir·n);
-    // a direction within ~11.5° of the plane (|dir·n| ≤ 0.2) projects orthogonally.
-    const double dn = dir.dot(frame.n);
-    const double height = (m - x).dot(frame.n);
-    const Vec3 d = std::abs(dn) > 0.2 * dir.norm() ? Vec3(m - (height / dn) * dir - x)
-                                                   : Vec3(m - height * frame.n - x);
-    extents[0] = std::max(extents[0], std::abs(d.dot(frame.u)));
-    extents[1] = std::max(extents[1], std::abs(d.dot(frame.v)));
+    hold(0.5 * (x + to_eigen(mesh.point(mesh.to_vertex_handle(heh)))), dir);
+  }
+  for (auto fh : mesh.vf_range(vertex)) {
+    Vec3 centroid = Vec3::Zero();
+    for (auto fv : mesh.fv_range(fh)) centroid += to_eigen(mesh.point(fv));
+    hold(centroid / 3.0, to_eigen(mesh.normal(fh)));
   }
   return extents;
 }

@@ -14,7 +14,11 @@ Eigen::Vector2d error_bound_extents(double ku, double kv, double eps, double del
 // §IV-B: the smallest rectangle centred on x, axis-aligned in (u, v), holding the midpoint
 // of every edge incident to `vertex`, each projected onto the tangent plane along the mean
 // of the normals of the edge's faces (orthogonally where that direction is near tangent).
-Eigen::Vector2d edge_midpoint_extents(const TriMesh& mesh, TriMesh::VertexHandle vertex,
-                                      const PrincipalFrame& frame);
+// Beyond the paper, it also holds the centroid of every incident face, projected along the
+// face's normal: midpoints and centroids are the corners of the vertex's barycentric cell,
+// and those cells tile the mesh, so the union of the rectangles leaves no face uncovered
+// (the paper's midpoints alone fall short of a large face's centroid).
+Eigen::Vector2d vertex_cell_extents(const TriMesh& mesh, TriMesh::VertexHandle vertex,
+                                    const PrincipalFrame& frame);
 
 }  // namespace dp

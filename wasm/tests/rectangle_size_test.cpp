@@ -37,9 +37,25 @@ TEST(RectangleSize, EdgeMidpointsOfAFlatFan) {
   for (int k = 0; k < 4; ++k) mesh.add_face(c, ring[k], ring[(k + 1) % 4]);
   mesh.update_face_normals();
   dp::PrincipalFrame frame;  // n = z, u = x, v = y
-  const Eigen::Vector2d ab = dp::edge_midpoint_extents(mesh, c, frame);
+  const Eigen::Vector2d ab = dp::vertex_cell_extents(mesh, c, frame);
   EXPECT_NEAR(ab[0], 0.5, 1e-12);
   EXPECT_NEAR(ab[1], 0.5, 1e-12);
+}
+
+TEST(RectangleSize, CellHoldsTheCentroidOfALongFace) {
+  // One sliver face ahead of the vertex: its edge midpoints reach 0.5 along u, its
+  // centroid 2/3, so the paper's midpoints alone would leave the face's far part uncovered.
+  dp::TriMesh mesh;
+  mesh.request_face_normals();
+  auto c = mesh.add_vertex({0, 0, 0});
+  auto q = mesh.add_vertex({1, -0.2, 0});
+  auto p = mesh.add_vertex({1, 0.2, 0});
+  mesh.add_face(c, q, p);
+  mesh.update_face_normals();
+  dp::PrincipalFrame frame;
+  const Eigen::Vector2d ab = dp::vertex_cell_extents(mesh, c, frame);
+  EXPECT_NEAR(ab[0], 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(ab[1], 0.1, 1e-12);
 }
 
 }  // namespace
