@@ -88,7 +88,7 @@ Header parse_header(std::string_view bytes, const std::string& name) {
     } else if (key == "element") {
       Element e;
       e.name = std::string(in.token());
-      long long n;
+      long long n = 0;
       if (e.name.empty() || !in.integer(n) || n < 0) fail("element needs a name and a count" + line);
       e.count = size_t(n);
       h.elements.push_back(std::move(e));

@@ -2,11 +2,15 @@
 // simplification, hole-freeness before and after (dense true-surface samples that no
 // rectangle covers), the time of each stage and the peak memory.
 //   simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] [--ring R]
-//                  [--repeat K] <model>...
+//                  [--repeat K] [--fit] <model>...
 // Parametric models are simplified twice: from 8 (ring 1) and from 24 (ring 2) initial grid
 // neighbours, or only from ring R with --ring; meshes from the one-ring. Stage times are the
 // thread's CPU time, which a busy machine inflates less than wall time; the simplify stage
 // includes the initial N(p), and with --repeat it is the median of K runs.
+// --fit adds per model the builds with fitted rectangles (fit_extents), all samples and
+// simplified: DPs without and with the fit, the summed rectangle area without the fit over
+// that with it, holes on the same dense samples without / with the fit, and the fit stage's
+// time (wall time, from the build's own stage clock).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -64,8 +68,36 @@ double median(std::vector<double> xs) {
   return xs[xs.size() / 2];
 }
 
+double rectangle_area(const std::vector<dp::DifferentialPoint>& dps) {
+  double area = 0.0;
+  for (const auto& d : dps) area += 4.0 * d.a * d.b;
+  return area;
+}
+
+double stage_ms(const dp::BuildResult& build, const std::string& stage) {
+  for (const auto& t : build.timings_ms)
+    if (t.stage == stage) return t.ms;
+  return 0.0;
+}
+
+void bench_fit(const std::string& bytes, const std::string& name, dp::BuildOptions options,
+               const std::vector<dp::OrientedPoint>& dense) {
+  for (bool simplified : {false, true}) {
+    options.simplify = simplified;
+    options.fit = false;
+    const dp::BuildResult plain = dp::build_differential_points(bytes, name, options);
+    options.fit = true;
+    const dp::BuildResult fitted = dp::build_differential_points(bytes, name, options);
+    std::printf("  fit %-13s %8zu %8zu %8.2fx %9zu %7zu %7zu %9.0f\n", simplified ? "simplified" : "all samples",
+                plain.dps.size(), fitted.dps.size(), rectangle_area(plain.dps) / rectangle_area(fitted.dps),
+                dense.size(), dp::uncovered_samples(plain.dps, dense).size(),
+                dp::uncovered_samples(fitted.dps, dense).size(), stage_ms(fitted, "fit"));
+    std::fflush(stdout);
+  }
+}
+
 void bench(const std::string& path, const dp::BuildOptions& options, double shrink, int only_ring,
-           int repeat) {
+           int repeat, bool fit) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw dp::InputError(path + ": cannot open");
   std::stringstream buffer;
@@ -118,6 +150,7 @@ void bench(const std::string& path, const dp::BuildOptions& options, double shri
                 coverage_ms, peak_rss_mb());
     std::fflush(stdout);
   }
+  if (fit) bench_fit(bytes, name, options, dense);
 }
 
 }  // namespace
@@ -127,6 +160,7 @@ int main(int argc, char** argv) {
   options.simplify = false;  // simplified below, timed and checked on its own
   double shrink = dp::kSimplifyShrink;
   int ring = 0, repeat = 1;
+  bool fit = false;
   std::vector<std::string> models;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -137,6 +171,7 @@ int main(int argc, char** argv) {
     else if (arg == "--shrink" && has_value) shrink = std::atof(argv[++i]);
     else if (arg == "--ring" && has_value) ring = std::atoi(argv[++i]);
     else if (arg == "--repeat" && has_value) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (arg == "--fit") fit = true;
     else if (arg.rfind("--", 0) == 0) {
       std::fprintf(stderr, "simplify_bench: unknown flag %s\n", arg.c_str());
       return 2;
@@ -144,7 +179,7 @@ int main(int argc, char** argv) {
   }
   if (models.empty()) {
     std::fprintf(stderr, "usage: simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] "
-                         "[--ring R] [--repeat K] <model>...\n");
+                         "[--ring R] [--repeat K] [--fit] <model>...\n");
     return 2;
   }
   std::printf("eps %g, delta %g x bbox diagonal, grid %d, shrink %g; holes: dense samples no "
@@ -153,10 +188,13 @@ int main(int argc, char** argv) {
   std::printf("%-19s %-6s %8s %8s %7s %9s %7s %7s %7s %9s %8s %8s %7s\n", "model", "N(p)", "samples",
               "kept", "ratio", "dense", "holes0", "holes1", "opened", "build_ms", "simp_ms", "cov_ms",
               "peakMB");
+  if (fit)
+    std::printf("  fit %-13s %8s %8s %9s %9s %7s %7s %9s\n", "build", "DPs", "fitted", "area", "dense",
+                "holes", "fitted", "fit_ms");
   int status = 0;
   for (const std::string& model : models) {
     try {
-      bench(model, options, shrink, ring, repeat);
+      bench(model, options, shrink, ring, repeat, fit);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s\n", e.what());
       status = 1;
