@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// Parse + curvature + sizing time per model, native (g++) against WebAssembly (node),
+// Parse + curvature + sizing + simplify time per model, native (g++) against WebAssembly (node),
 // from the core's own stage timings; median of N runs each, both in this one run.
 //   node bench/core_timing.js [--runs 3]
 import { spawnSync } from 'node:child_process';
@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
-import { loadCore } from '../cli/core_node.js';
+import { createCoreInstance, loadCore } from '../cli/core_node.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const models = path.resolve(root, '..', 'shared', 'models');
@@ -20,7 +20,7 @@ const cases = [
   { name: 'bunny', file: 'stanford-bunny.obj' },
   { name: 'igea', file: 'igea.ply' },
 ];
-const stages = ['parse', 'curvature', 'sizing'];
+const stages = ['parse', 'curvature', 'sizing', 'simplify'];
 const median = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 function medianTimings(reports) {
@@ -38,22 +38,28 @@ for (const c of cases) {
   const nativeReports = [];
   const wasmReports = [];
   for (let i = 0; i < runs; i++) {
-    const n = spawnSync(native, [file, '--no-simplify'], { encoding: 'utf8' });
+    const n = spawnSync(native, [file], { encoding: 'utf8' });
     if (n.status !== 0) throw new Error(`dp_native ${c.file}: ${n.stderr}`);
     nativeReports.push(JSON.parse(n.stdout.trim()));
-    const w = core.build(bytes, c.file, { simplify: false }, undefined);
+    const w = core.build(bytes, c.file, {}, undefined);
     if (!w.ok) throw new Error(w.error);
     wasmReports.push(JSON.parse(w.report));
   }
-  rows.push({ name: c.name, dps: nativeReports[0].dps, native: medianTimings(nativeReports), wasm: medianTimings(wasmReports) });
+  // One build in a fresh instance: its memory after the build is the build's peak heap.
+  const fresh = await createCoreInstance();
+  if (!fresh.build(bytes, c.file, {}, undefined).ok) throw new Error(`${c.file}: build failed`);
+  rows.push({ name: c.name, dps: nativeReports[0].dps_before, native: medianTimings(nativeReports),
+    wasm: medianTimings(wasmReports), wasmMB: fresh.HEAP8.length / 2 ** 20 });
 }
 
 const pad = (s, n) => String(s).padStart(n);
-console.log(`median of ${runs} runs, milliseconds; ratio = WASM / native`);
+console.log(`median of ${runs} runs, milliseconds (wall clock); ratio = WASM / native (total, and simplify alone);`);
+console.log('wasm MB: the WebAssembly memory after one build in a fresh instance (it only grows: the peak)');
 console.log(['model'.padEnd(17), pad('DPs', 8), ...stages.flatMap((s) => [pad(`${s} nat`, 14), pad(`${s} wasm`, 14)]),
-  pad('total nat', 10), pad('total wasm', 11), pad('ratio', 6)].join(' '));
+  pad('total nat', 10), pad('total wasm', 11), pad('ratio', 6), pad('simplify', 8), pad('wasm MB', 8)].join(' '));
 for (const r of rows) {
   console.log([r.name.padEnd(17), pad(r.dps, 8),
     ...stages.flatMap((s) => [pad(r.native[s].toFixed(1), 14), pad(r.wasm[s].toFixed(1), 14)]),
-    pad(r.native.total.toFixed(1), 10), pad(r.wasm.total.toFixed(1), 11), pad((r.wasm.total / r.native.total).toFixed(2), 6)].join(' '));
+    pad(r.native.total.toFixed(1), 10), pad(r.wasm.total.toFixed(1), 11), pad((r.wasm.total / r.native.total).toFixed(2), 6),
+    pad((r.wasm.simplify / r.native.simplify).toFixed(2), 8), pad(r.wasmMB.toFixed(0), 8)].join(' '));
 }

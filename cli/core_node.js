@@ -9,16 +9,20 @@ export const coreModulePath = path.join(root, 'build', 'wasm', 'dpcore_node.cjs'
 
 let corePromise;
 
-export function loadCore() {
-  if (!corePromise) {
-    if (!existsSync(coreModulePath)) {
-      throw new Error(`the WebAssembly core is not built (${coreModulePath}): run bash scripts/setup.sh`);
-    }
-    const createDpCore = createRequire(import.meta.url)(coreModulePath);
-    // Handing over the bytes keeps emscripten from trying fetch() on a file path (node 18+).
-    const wasmBinary = readFileSync(coreModulePath.replace(/\.cjs$/, '.wasm'));
-    corePromise = createDpCore({ wasmBinary, printErr: () => {}, print: () => {} });
+// A new instance of the core, with a memory of its own (benchmarks read its size: the
+// memory only grows, so after a build it is that build's peak).
+export function createCoreInstance() {
+  if (!existsSync(coreModulePath)) {
+    throw new Error(`the WebAssembly core is not built (${coreModulePath}): run bash scripts/setup.sh`);
   }
+  const createDpCore = createRequire(import.meta.url)(coreModulePath);
+  // Handing over the bytes keeps emscripten from trying fetch() on a file path (node 18+).
+  const wasmBinary = readFileSync(coreModulePath.replace(/\.cjs$/, '.wasm'));
+  return createDpCore({ wasmBinary, printErr: () => {}, print: () => {} });
+}
+
+export function loadCore() {
+  if (!corePromise) corePromise = createCoreInstance();
   return corePromise;
 }
 

@@ -36,8 +36,15 @@ if(DP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Bad input is reported by InputError, caught at the API. WebAssembly's own exceptions
+# (-fwasm-exceptions) cost nothing until one is thrown; Emscripten's JS ones (-fexceptions)
+# route every call that may throw through a JS trampoline.
+set(DP_WASM_EH "-fwasm-exceptions" CACHE STRING "Emscripten exception mode: -fwasm-exceptions or -fexceptions")
+# -msimd128: 128-bit SIMD (every current browser and node 16+) lets the compiler vectorise
+# the geometric tests; measured, it brings the teapot's simplification from 1.34x to 1.24x
+# native (bench/core_timing.js).
 if(EMSCRIPTEN)
-  add_compile_options(-fexceptions)   # bad input is reported by InputError, caught at the API
+  add_compile_options(${DP_WASM_EH} -msimd128)
 endif()
 
 # OpenMesh Core (BSD-3), static, with OM_STATIC_BUILD so its IO readers register themselves.
@@ -57,7 +64,7 @@ target_compile_definitions(dpcore PUBLIC DP_CORE_VERSION="${PROJECT_VERSION}")
 if(EMSCRIPTEN)
   set(DP_WASM_LINK
     --bind -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sMODULARIZE=1 -sEXPORT_NAME=createDpCore
-    -sFILESYSTEM=0 -sEXIT_RUNTIME=0 -fexceptions -O2)
+    -sFILESYSTEM=0 -sEXIT_RUNTIME=0 ${DP_WASM_EH} -O2)
   # Browser: an ES module loaded by the module worker.
   add_executable(dpcore_web bindings/wasm_api.cpp)
   target_link_libraries(dpcore_web PRIVATE dpcore)
