@@ -1,6 +1,6 @@
 // Native twin of `diffpoints build` for benchmarks: the same pipeline without WebAssembly,
 // so one run can report native and WASM times side by side.
-//   dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--raw]
+//   dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--raw]
 // Prints the build report as one JSON line.
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C]\n");
+    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw]\n");
     return 2;
   }
   dp::BuildOptions options;
@@ -29,8 +29,9 @@ int main(int argc, char** argv) {
       --i;
       continue;
     }
-    if (flag == "--no-simplify") {
-      options.simplify = false;
+    if (flag == "--no-simplify" || flag == "--fit") {
+      if (flag == "--fit") options.fit = true;
+      else options.simplify = false;
       --i;
       continue;
     }
