@@ -21,6 +21,8 @@
 #include "dp_neighbours.h"
 #include "dp_normal_field.h"
 #include "dp_overlap.h"
+#include "mesh_curvature.h"
+#include "mesh_reader.h"
 #include "patch_readers.h"
 #include "rectangle_size.h"
 #include "redundancy.h"
@@ -599,6 +601,31 @@ TEST(Simplify, TeapotStaysHoleFree) {
     const std::vector<uint32_t> kept = simplify_parametric(build.dps, build.grid, ring);
     EXPECT_LT(kept.size(), build.dps.size() / 2) << ring;
     EXPECT_TRUE(uncovered_samples(subset(build.dps, kept), samples).empty()) << ring;
+  }
+}
+
+// The scanned and modelled meshes at the defaults: every face sample is covered before and
+// after simplification, except on the bunny's one folded triangle, whose samples some
+// rectangle holds but only from the side its winding turns away from (n_y·n_p < 0).
+TEST(Simplify, MeshModelsStayHoleFree) {
+  for (const char* file : {"spot.obj", "fandisk.obj", "stanford-bunny.obj"}) {
+    const std::string bytes = slurp(std::string(DP_MODELS_DIR "/") + file);
+    if (bytes.empty()) GTEST_SKIP() << "no " << file;
+    BuildOptions options;
+    options.simplify = false;  // simplified below, to check both sets
+    const BuildResult build = build_differential_points(bytes, file, options);
+    MeshReadReport report;
+    TriMesh mesh = read_mesh(bytes, file, &report);
+    orient_outward(mesh);
+    const std::vector<OrientedPoint> samples = dense_mesh_samples(mesh);
+    const std::vector<size_t> before = uncovered_samples(build.dps, samples);
+    const std::vector<uint32_t> kept = simplify_mesh(build.dps, mesh, kSimplifyShrink);
+    EXPECT_LT(kept.size(), build.dps.size()) << file;
+    EXPECT_EQ(uncovered_samples(subset(build.dps, kept), samples), before) << file;
+    std::vector<OrientedPoint> flipped;
+    for (size_t k : before) flipped.push_back({samples[k].x, -samples[k].n, 0.0});
+    EXPECT_TRUE(uncovered_samples(build.dps, flipped).empty()) << file;
+    EXPECT_LE(before.size(), std::string(file) == "stanford-bunny.obj" ? 4u : 0u) << file;
   }
 }
 
