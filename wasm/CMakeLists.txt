@@ -41,8 +41,8 @@ endif()
 # route every call that may throw through a JS trampoline.
 set(DP_WASM_EH "-fwasm-exceptions" CACHE STRING "Emscripten exception mode: -fwasm-exceptions or -fexceptions")
 # -msimd128: 128-bit SIMD (every current browser and node 16+) lets the compiler vectorise
-# the geometric tests; measured, it brings the teapot's simplification from 1.34x to 1.24x
-# native (bench/core_timing.js).
+# the geometric tests; measured on a quiet machine it saves about 3% of the teapot's
+# simplification (2,465 against 2,541 ms) and nothing measurable on meshes.
 if(EMSCRIPTEN)
   add_compile_options(${DP_WASM_EH} -msimd128)
 endif()
