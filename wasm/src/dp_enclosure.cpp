@@ -4,6 +4,7 @@
 #include <array>
 
 #include "dp_overlap.h"
+#include "prefetch.h"
 
 namespace dp {
 
@@ -32,11 +33,11 @@ struct Piece {
 bool enclosed(const std::vector<TangentRect>& rects, uint32_t p_index,
               const std::vector<uint32_t>& neighbours) {
   if (neighbours.empty()) return false;
-  // A hint to fetch both cache lines of every neighbour at once (they are scattered in memory
-  // on large meshes); nothing in WebAssembly, which has no prefetch.
+  // Both cache lines of every neighbour fetched at once (they are scattered in memory on
+  // large meshes).
   for (uint32_t q : neighbours) {
-    __builtin_prefetch(&rects[q]);
-    __builtin_prefetch(&rects[q].frame.u);
+    prefetch(&rects[q]);
+    prefetch(&rects[q].frame.u);
   }
   const TangentRect& p = rects[p_index];
   const PrincipalFrame& fp = p.frame;

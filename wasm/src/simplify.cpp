@@ -8,6 +8,7 @@
 #include "dp_enclosure.h"
 #include "dp_neighbours.h"
 #include "dp_overlap.h"
+#include "prefetch.h"
 #include "redundancy.h"
 
 namespace dp {
@@ -191,16 +192,16 @@ void GreedyLoop::delete_dp(uint32_t p) {
   const size_t live = split_.size();
   for (uint32_t q : np_)
     if (!heap_.contains(q)) split_.push_back(q);
-  // Hints to fetch the sets about to be scanned (nothing in WebAssembly, which has no prefetch).
-  for (size_t i = 0; i < live; ++i) __builtin_prefetch(&sets_[split_[i]]);
+  // The sets about to be scanned, fetched ahead.
+  for (size_t i = 0; i < live; ++i) prefetch(&sets_[split_[i]]);
   // Each pair with a live member is looked at once, from the set of that member (the first
   // one's if both are live).
   for (size_t i = 0; i < live; ++i) {
     const uint32_t q1 = split_[i];
     NeighbourSet& s1 = sets_[q1];
     if (i + 1 < live) {
-      __builtin_prefetch(sets_[split_[i + 1]].entries.data());
-      __builtin_prefetch(sets_[split_[i + 1]].apart.data());
+      prefetch(sets_[split_[i + 1]].entries.data());
+      prefetch(sets_[split_[i + 1]].apart.data());
     }
     // Locals: the stores into mark could alias members of the same type.
     uint32_t* const mark = mark_.data();
