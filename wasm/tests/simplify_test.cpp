@@ -465,14 +465,21 @@ TEST(Simplify, SphereKeepsAnEvenSpreadWithoutHoles) {
   EXPECT_LT(double(*hi) / *lo, 1.2);
 }
 
-TEST(Simplify, MeshSphereFromTheOneRing) {
-  const analytic::AnalyticMesh m = analytic::sphere(1.0, 3000, true);
+// A DP at every vertex of a unit-sphere mesh with its exact frame, sized by eps 0.02 and
+// delta 0.2.
+std::vector<DifferentialPoint> exact_sphere_dps(const analytic::AnalyticMesh& m) {
+  const Eigen::Vector2d ab = error_bound_extents(-1, -1, 0.02, 0.2);
   std::vector<DifferentialPoint> dps;
   for (size_t i = 0; i < m.exact.size(); ++i) {
     const auto& p = m.mesh.point(TriMesh::VertexHandle(int(i)));
-    const Eigen::Vector2d ab = error_bound_extents(-1, -1, 0.02, 0.2);
     dps.push_back(make_dp(Vec3(p[0], p[1], p[2]), m.exact[i].n, m.exact[i].dmax, -1, -1, ab[0], ab[1]));
   }
+  return dps;
+}
+
+TEST(Simplify, MeshSphereFromTheOneRing) {
+  const analytic::AnalyticMesh m = analytic::sphere(1.0, 3000, true);
+  const std::vector<DifferentialPoint> dps = exact_sphere_dps(m);
   TriMesh mesh = m.mesh;
   const std::vector<OrientedPoint> samples = dense_mesh_samples(mesh);
   ASSERT_TRUE(uncovered_samples(dps, samples).empty());
@@ -569,13 +576,7 @@ TEST(Simplify, KeepsWhatThePlainLoopKeeps) {
     check(c.dps, [&](const auto& d) { return grid_neighbours(d, c.grid, ring); }, "sphere");
   }
   const analytic::AnalyticMesh m = analytic::sphere(1.0, 1500, true);
-  std::vector<DifferentialPoint> mesh_dps;
-  for (size_t i = 0; i < m.exact.size(); ++i) {
-    const auto& x = m.mesh.point(TriMesh::VertexHandle(int(i)));
-    const Eigen::Vector2d ab = error_bound_extents(-1, -1, 0.02, 0.2);
-    mesh_dps.push_back(make_dp(Vec3(x[0], x[1], x[2]), m.exact[i].n, m.exact[i].dmax, -1, -1, ab[0], ab[1]));
-  }
-  check(mesh_dps, [&](const auto& d) { return mesh_neighbours(d, m.mesh); }, "mesh");
+  check(exact_sphere_dps(m), [&](const auto& d) { return mesh_neighbours(d, m.mesh); }, "mesh");
 
   const std::string bytes = slurp(DP_MODELS_DIR "/teapot.bpt");
   if (bytes.empty()) GTEST_SKIP() << "no teapot.bpt";

@@ -22,33 +22,27 @@ int main(int argc, char** argv) {
   dp::BuildOptions options;
   std::string model = argv[1], out;
   bool raw = false;
-  for (int i = 2; i < argc; i += 2) {
+  for (int i = 2; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--raw") {
-      raw = true;
-      --i;
-      continue;
-    }
-    if (flag == "--no-simplify" || flag == "--fit") {
-      if (flag == "--fit") options.fit = true;
-      else options.simplify = false;
-      --i;
-      continue;
-    }
-    if (i + 1 >= argc) {
+    // Switches first; every other flag takes the next argument as its value.
+    if (flag == "--raw") raw = true;
+    else if (flag == "--no-simplify") options.simplify = false;
+    else if (flag == "--fit") options.fit = true;
+    else if (i + 1 >= argc) {
       std::fprintf(stderr, "dp_native: %s needs a value\n", flag.c_str());
       return 2;
-    }
-    const std::string value = argv[i + 1];
-    if (flag == "-o") out = value;
-    else if (flag == "--eps") options.eps = std::atof(value.c_str());
-    else if (flag == "--delta") options.delta = std::atof(value.c_str());
-    else if (flag == "--grid") options.grid = std::atoi(value.c_str());
-    else if (flag == "--curvature")
-      options.curvature = value == "taubin" ? dp::CurvatureEstimator::Taubin : dp::CurvatureEstimator::Quadric;
-    else {
-      std::fprintf(stderr, "dp_native: unknown flag %s\n", flag.c_str());
-      return 2;
+    } else {
+      const std::string value = argv[++i];
+      if (flag == "-o") out = value;
+      else if (flag == "--eps") options.eps = std::atof(value.c_str());
+      else if (flag == "--delta") options.delta = std::atof(value.c_str());
+      else if (flag == "--grid") options.grid = std::atoi(value.c_str());
+      else if (flag == "--curvature")
+        options.curvature = value == "taubin" ? dp::CurvatureEstimator::Taubin : dp::CurvatureEstimator::Quadric;
+      else {
+        std::fprintf(stderr, "dp_native: unknown flag %s\n", flag.c_str());
+        return 2;
+      }
     }
   }
   std::ifstream in(model, std::ios::binary);

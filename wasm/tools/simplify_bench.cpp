@@ -80,12 +80,13 @@ double stage_ms(const dp::BuildResult& build, const std::string& stage) {
   return 0.0;
 }
 
+// `all` is the build of every sample without the fit, which bench() has made already.
 void bench_fit(const std::string& bytes, const std::string& name, dp::BuildOptions options,
-               const std::vector<dp::OrientedPoint>& dense) {
+               const dp::BuildResult& all, const std::vector<dp::OrientedPoint>& dense) {
   for (bool simplified : {false, true}) {
     options.simplify = simplified;
     options.fit = false;
-    const dp::BuildResult plain = dp::build_differential_points(bytes, name, options);
+    const dp::BuildResult plain = simplified ? dp::build_differential_points(bytes, name, options) : all;
     options.fit = true;
     const dp::BuildResult fitted = dp::build_differential_points(bytes, name, options);
     std::printf("  fit %-13s %8zu %8zu %8.2fx %9zu %7zu %7zu %9.0f\n", simplified ? "simplified" : "all samples",
@@ -150,7 +151,7 @@ void bench(const std::string& path, const dp::BuildOptions& options, double shri
                 coverage_ms, peak_rss_mb());
     std::fflush(stdout);
   }
-  if (fit) bench_fit(bytes, name, options, dense);
+  if (fit) bench_fit(bytes, name, options, build, dense);
 }
 
 }  // namespace
