@@ -7,8 +7,7 @@
 namespace dp {
 
 double redundancy_term(const TangentRect& p, const TangentRect& q) noexcept {
-  return std::abs(q.frame.n.dot(normal_field_at(p, q.x))) +
-         std::abs(p.frame.n.dot(normal_field_at(q, p.x)));
+  return std::abs(normal_field_dot(p, q.x, q.frame.n)) + std::abs(normal_field_dot(q, p.x, p.frame.n));
 }
 
 double redundancy(const std::vector<TangentRect>& rects, uint32_t p,

@@ -191,7 +191,10 @@ TEST(DpNormalField, WorldSpaceFollowsTheFrame) {
   const Vec3 y = p.x + 0.1 * p.frame.u + 0.05 * p.frame.v + 0.3 * p.frame.n;  // off-plane part ignored
   const Vec3 local = normal_field(PrincipalFrame{Vec3::UnitZ(), Vec3::UnitX(), Vec3::UnitY(), -1.0, -0.2}, 0.1, 0.05);
   const Vec3 world = local.x() * p.frame.u + local.y() * p.frame.v + local.z() * p.frame.n;
-  EXPECT_NEAR((normal_field_at(rect(p), y) - world).norm(), 0.0, 1e-14);
+  // m·N_p without forming N_p: the same as the dot with the world-space normal, for m in
+  // and off the frame.
+  for (const Vec3& m : {Vec3(p.frame.n), Vec3(p.frame.u), Vec3(0.3, -0.8, 0.5), Vec3(-2, 1, 4)})
+    EXPECT_NEAR(normal_field_dot(rect(p), y, m), m.dot(world), 1e-14);
 }
 
 // ---------------------------------------------------------------------------------------
