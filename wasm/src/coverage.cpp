@@ -127,7 +127,7 @@ std::vector<OrientedPoint> mesh_pieces(const TriMesh& mesh, int k) {
   return out;
 }
 
-std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh) {
+std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side) {
   std::vector<OrientedPoint> out;
   out.reserve(4 * mesh.n_faces());
   for (auto fh : mesh.faces()) {
@@ -135,9 +135,27 @@ std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh) {
     const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
     if (!(n.norm() > 0.0)) continue;
     const Vec3 unit = n.normalized();
-    const Vec3 centroid = (c[0] + c[1] + c[2]) / 3.0;
-    out.push_back({centroid, unit});
-    for (int e = 0; e < 3; ++e) out.push_back({0.5 * (centroid + 0.5 * (c[e] + c[(e + 1) % 3])), unit});
+    std::array<Vec3, 3> vertex_n;
+    int k = 0;
+    for (auto vh : mesh.fv_range(fh)) {
+      const auto& vn = mesh.normal(vh);
+      vertex_n[k++] = Vec3(vn[0], vn[1], vn[2]);
+    }
+    const int opposed = (unit.dot(vertex_n[0]) < 0.0) + (unit.dot(vertex_n[1]) < 0.0) + (unit.dot(vertex_n[2]) < 0.0);
+    const bool folded = side == SampleSide::kUnfolded && opposed >= 2;
+    // The sample at barycentric weights w.
+    auto sample = [&](const Vec3& w) {
+      const Vec3 x = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+      const Vec3 shading = w[0] * vertex_n[0] + w[1] * vertex_n[1] + w[2] * vertex_n[2];
+      out.push_back({x, folded && shading.norm() > 0.0 ? Vec3(shading.normalized()) : unit});
+    };
+    sample(Vec3::Constant(1.0 / 3.0));
+    // Halfway from the centroid to the midpoint of edge (e, e + 1): 5/12 on its two ends.
+    for (int e = 0; e < 3; ++e) {
+      Vec3 w = Vec3::Constant(1.0 / 6.0);
+      w[e] = w[(e + 1) % 3] = 5.0 / 12.0;
+      sample(w);
+    }
   }
   return out;
 }

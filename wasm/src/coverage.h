@@ -40,9 +40,18 @@ std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
 std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& patches,
                                                int per_side);
 
-// Per triangle: the centroid and the three points halfway from it to the edge midpoints,
-// with the triangle's normal from its winding. Zero-area triangles are skipped.
-std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh);
+// Which way a mesh sample faces. kWinding: its triangle's normal from the winding.
+// kUnfolded: the same, except on a triangle folded back against its own vertices (its
+// winding normal opposes the normals of two or all three of them, as orient_outward sets
+// them): there the vertex normals interpolated at the sample. Such a face is a pleat of a
+// scan, a sheet that doubles back under the outer one, and no outward-facing DP takes its
+// samples by winding. The bunny has two such faces (4 samples uncovered by winding), suzanne
+// two (the same count either way); spot, fandisk and Igea none.
+enum class SampleSide { kWinding, kUnfolded };
+
+// Per triangle: the centroid and the three points halfway from it to the edge midpoints.
+// Zero-area triangles are skipped. Reads the mesh's vertex normals.
+std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side = SampleSide::kUnfolded);
 
 // Each triangle cut into k² triangles on its barycentric grid; per small triangle its
 // centroid, the triangle's normal, and r the distance to its farthest corner (fit_extents'

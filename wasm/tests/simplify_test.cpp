@@ -484,6 +484,7 @@ TEST(Simplify, MeshSphereFromTheOneRing) {
   const analytic::AnalyticMesh m = analytic::sphere(1.0, 3000, true);
   const std::vector<DifferentialPoint> dps = exact_sphere_dps(m);
   TriMesh mesh = m.mesh;
+  orient_outward(mesh);  // the vertex normals dense_mesh_samples reads
   const std::vector<OrientedPoint> samples = dense_mesh_samples(mesh);
   ASSERT_TRUE(uncovered_samples(dps, samples).empty());
   const std::vector<uint32_t> kept = simplify_mesh(dps, mesh);
@@ -611,6 +612,9 @@ TEST(Simplify, TeapotStaysHoleFree) {
 // The scanned and modelled meshes at the defaults: every face sample is covered before and
 // after simplification, except on the bunny's one folded triangle, whose samples some
 // rectangle holds but only from the side its winding turns away from (n_y·n_p < 0).
+// Every face sample covered, before and after simplification. Counted by winding, the
+// bunny also has samples on folded faces (coverage.h, SampleSide): no outward DP takes them
+// that way, and they are the only ones the two counts disagree on.
 TEST(Simplify, MeshModelsStayHoleFree) {
   for (const char* file : {"spot.obj", "fandisk.obj", "stanford-bunny.obj"}) {
     const std::string bytes = slurp(std::string(DP_MODELS_DIR "/") + file);
@@ -622,14 +626,15 @@ TEST(Simplify, MeshModelsStayHoleFree) {
     TriMesh mesh = read_mesh(bytes, file, &report);
     orient_outward(mesh);
     const std::vector<OrientedPoint> samples = dense_mesh_samples(mesh);
-    const std::vector<size_t> before = uncovered_samples(build.dps, samples);
+    EXPECT_TRUE(uncovered_samples(build.dps, samples).empty()) << file;
     const std::vector<uint32_t> kept = simplify_mesh(build.dps, mesh, kSimplifyShrink);
     EXPECT_LT(kept.size(), build.dps.size()) << file;
-    EXPECT_EQ(uncovered_samples(subset(build.dps, kept), samples), before) << file;
-    std::vector<OrientedPoint> flipped;
-    for (size_t k : before) flipped.push_back({samples[k].x, -samples[k].n, 0.0});
-    EXPECT_TRUE(uncovered_samples(build.dps, flipped).empty()) << file;
-    EXPECT_LE(before.size(), std::string(file) == "stanford-bunny.obj" ? 4u : 0u) << file;
+    EXPECT_TRUE(uncovered_samples(subset(build.dps, kept), samples).empty()) << file;
+    const std::vector<OrientedPoint> by_winding = dense_mesh_samples(mesh, SampleSide::kWinding);
+    ASSERT_EQ(by_winding.size(), samples.size());
+    const std::vector<size_t> folded = uncovered_samples(build.dps, by_winding);
+    EXPECT_EQ(folded.empty(), std::string(file) != "stanford-bunny.obj") << file;
+    for (size_t k : folded) EXPECT_LT(by_winding[k].n.dot(samples[k].n), 0.0) << file;
   }
 }
 
@@ -685,6 +690,7 @@ TEST(Coverage, DenseSamplesOfPatchesAndTriangles) {
   TriMesh mesh;
   const auto a = mesh.add_vertex({0, 0, 0}), b = mesh.add_vertex({1, 0, 0}), c = mesh.add_vertex({0, 1, 0});
   mesh.add_face(a, b, c);
+  orient_outward(mesh);
   const std::vector<OrientedPoint> tri = dense_mesh_samples(mesh);
   ASSERT_EQ(tri.size(), 4u);
   EXPECT_NEAR((tri[0].x - Vec3(1, 1, 0) / 3).norm(), 0.0, 1e-15);
@@ -694,6 +700,17 @@ TEST(Coverage, DenseSamplesOfPatchesAndTriangles) {
     EXPECT_GT(y.x.y(), 0.0);
     EXPECT_LT(y.x.x() + y.x.y(), 1.0);
   }
+
+  // Vertex normals against the winding (+z): one opposed corner leaves the face as wound;
+  // two make it folded, and its samples take the interpolated vertex normals.
+  mesh.set_normal(a, TriMesh::Normal(0, 0, -1));
+  for (const OrientedPoint& y : dense_mesh_samples(mesh)) EXPECT_EQ(y.n, Vec3::UnitZ());
+  mesh.set_normal(b, TriMesh::Normal(0, 0.6, -0.8));
+  const std::vector<OrientedPoint> unfolded = dense_mesh_samples(mesh);
+  const Vec3 at_centroid = Vec3(0, 0.6, -1.8 + 1).normalized();  // (n_a + n_b + n_c) / 3, normalised
+  EXPECT_NEAR((unfolded[0].n - at_centroid).norm(), 0.0, 1e-15);
+  for (const OrientedPoint& y : unfolded) EXPECT_NEAR(y.n.norm(), 1.0, 1e-15);
+  for (const OrientedPoint& y : dense_mesh_samples(mesh, SampleSide::kWinding)) EXPECT_EQ(y.n, Vec3::UnitZ());
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
 // simplification, hole-freeness before and after (dense true-surface samples that no
 // rectangle covers), the time of each stage and the peak memory.
 //   simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] [--ring R]
-//                  [--repeat K] [--fit] <model>...
+//                  [--repeat K] [--fit] [--winding] <model>...
 // Parametric models are simplified twice: from 8 (ring 1) and from 24 (ring 2) initial grid
 // neighbours, or only from ring R with --ring; meshes from the one-ring. Stage times are the
 // thread's CPU time, which a busy machine inflates less than wall time; the simplify stage
@@ -11,6 +11,9 @@
 // simplified: DPs without and with the fit, the summed rectangle area without the fit over
 // that with it, holes on the same dense samples without / with the fit, and the fit stage's
 // time (wall time, from the build's own stage clock).
+// Mesh samples face their triangle's winding, except on triangles folded back against their
+// vertices, which face their vertices' side; --winding counts those by winding too
+// (coverage.h, SampleSide).
 #include <sys/resource.h>
 #include <time.h>
 
@@ -98,7 +101,7 @@ void bench_fit(const std::string& bytes, const std::string& name, dp::BuildOptio
 }
 
 void bench(const std::string& path, const dp::BuildOptions& options, double shrink, int only_ring,
-           int repeat, bool fit) {
+           int repeat, bool fit, dp::SampleSide side) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw dp::InputError(path + ": cannot open");
   std::stringstream buffer;
@@ -120,7 +123,7 @@ void bench(const std::string& path, const dp::BuildOptions& options, double shri
     dp::MeshReadReport report;
     mesh = dp::read_mesh(bytes, name, &report);
     dp::orient_outward(mesh);
-    dense = dp::dense_mesh_samples(mesh);
+    dense = dp::dense_mesh_samples(mesh, side);
   }
   t = cpu_ms();
   const std::vector<size_t> holes_before = dp::uncovered_samples(build.dps, dense);
@@ -162,6 +165,7 @@ int main(int argc, char** argv) {
   double shrink = dp::kSimplifyShrink;
   int ring = 0, repeat = 1;
   bool fit = false;
+  dp::SampleSide side = dp::SampleSide::kUnfolded;
   std::vector<std::string> models;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -173,6 +177,7 @@ int main(int argc, char** argv) {
     else if (arg == "--ring" && has_value) ring = std::atoi(argv[++i]);
     else if (arg == "--repeat" && has_value) repeat = std::max(1, std::atoi(argv[++i]));
     else if (arg == "--fit") fit = true;
+    else if (arg == "--winding") side = dp::SampleSide::kWinding;
     else if (arg.rfind("--", 0) == 0) {
       std::fprintf(stderr, "simplify_bench: unknown flag %s\n", arg.c_str());
       return 2;
@@ -180,12 +185,15 @@ int main(int argc, char** argv) {
   }
   if (models.empty()) {
     std::fprintf(stderr, "usage: simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] "
-                         "[--ring R] [--repeat K] [--fit] <model>...\n");
+                         "[--ring R] [--repeat K] [--fit] [--winding] <model>...\n");
     return 2;
   }
   std::printf("eps %g, delta %g x bbox diagonal, grid %d, shrink %g; holes: dense samples no "
-              "rectangle covers, before / after / only after; ms: thread CPU time\n",
-              options.eps, options.delta_fraction, options.grid, shrink);
+              "rectangle covers, before / after / only after (mesh samples facing %s); "
+              "ms: thread CPU time\n",
+              options.eps, options.delta_fraction, options.grid, shrink,
+              side == dp::SampleSide::kUnfolded ? "their winding, folded faces their vertices"
+                                               : "their winding");
   std::printf("%-19s %-6s %8s %8s %7s %9s %7s %7s %7s %9s %8s %8s %7s\n", "model", "N(p)", "samples",
               "kept", "ratio", "dense", "holes0", "holes1", "opened", "build_ms", "simp_ms", "cov_ms",
               "peakMB");
@@ -195,7 +203,7 @@ int main(int argc, char** argv) {
   int status = 0;
   for (const std::string& model : models) {
     try {
-      bench(model, options, shrink, ring, repeat, fit);
+      bench(model, options, shrink, ring, repeat, fit, side);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s\n", e.what());
       status = 1;
