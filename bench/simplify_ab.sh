@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Compares two simplify_bench binaries on one model: both run at once, one on each core,
+# swapping cores every round, so host-speed drift (which moves this VM's timings by half
+# over hours) hits both alike. Prints each round's simplification ms (thread CPU) and B/A,
+# then the geometric mean of B/A. A against itself gives the noise: within ±0.5% here.
+#   bench/simplify_ab.sh <binary A> <binary B> <model> [rounds (4)] [simplify_bench flags...]
+# e.g. bench/simplify_ab.sh /tmp/old/simplify_bench build/native/simplify_bench \
+#        ../shared/models/teapot.bpt 4 --ring 1
+# The time is that of simplify_bench's last table row: give patches --ring 1 or --ring 2.
+set -euo pipefail
+if [ $# -lt 3 ]; then
+  sed -n '2,/^set/{/^#/p}' "$0" >&2
+  exit 2
+fi
+a=$1 b=$2 model=$3 rounds=${4:-4}
+shift $(( $# < 4 ? $# : 4 ))
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+# Column 11 of a table row is the simplification's ms.
+for r in $(seq "$rounds"); do
+  ca=$(( r % 2 )) cb=$(( 1 - r % 2 ))
+  taskset -c "$ca" "$a" --repeat 1 "$@" "$model" | tail -1 | awk '{print $11}' > "$tmp/a" &
+  taskset -c "$cb" "$b" --repeat 1 "$@" "$model" | tail -1 | awk '{print $11}' > "$tmp/b" &
+  wait
+  echo "$(cat "$tmp/a") $(cat "$tmp/b")"
+done | awk '{ printf "A %6d ms  B %6d ms  B/A %.3f\n", $1, $2, $2 / $1; s += log($2 / $1); n++ }
+            END { printf "geometric mean B/A %.3f over %d rounds\n", exp(s / n), n }'
