@@ -609,12 +609,10 @@ TEST(Simplify, TeapotStaysHoleFree) {
   }
 }
 
-// The scanned and modelled meshes at the defaults: every face sample is covered before and
-// after simplification, except on the bunny's one folded triangle, whose samples some
-// rectangle holds but only from the side its winding turns away from (n_y·n_p < 0).
-// Every face sample covered, before and after simplification. Counted by winding, the
-// bunny also has samples on folded faces (coverage.h, SampleSide): no outward DP takes them
-// that way, and they are the only ones the two counts disagree on.
+// The scanned and modelled meshes at the defaults: every face sample covered, before and
+// after simplification. Counted by winding, the bunny also has samples on folded faces
+// (coverage.h, SampleSide): no outward DP takes them that way, and they are the only ones
+// the two counts disagree on.
 TEST(Simplify, MeshModelsStayHoleFree) {
   for (const char* file : {"spot.obj", "fandisk.obj", "stanford-bunny.obj"}) {
     const std::string bytes = slurp(std::string(DP_MODELS_DIR "/") + file);
