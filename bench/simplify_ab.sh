@@ -14,6 +14,11 @@ if [ $# -lt 3 ]; then
 fi
 a=$1 b=$2 model=$3 rounds=${4:-4}
 shift $(( $# < 4 ? $# : 4 ))
+for bin in "$a" "$b"; do
+  [ -x "$bin" ] || { echo "simplify_ab: $bin is not an executable" >&2; exit 2; }
+done
+[ -r "$model" ] || { echo "simplify_ab: cannot read $model" >&2; exit 2; }
+[[ "$rounds" =~ ^[1-9][0-9]*$ ]] || { echo "simplify_ab: rounds must be a positive integer, not $rounds" >&2; exit 2; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # Column 11 of a table row is the simplification's ms.
@@ -22,6 +27,10 @@ for r in $(seq "$rounds"); do
   taskset -c "$ca" "$a" --repeat 1 "$@" "$model" | tail -1 | awk '{print $11}' > "$tmp/a" &
   taskset -c "$cb" "$b" --repeat 1 "$@" "$model" | tail -1 | awk '{print $11}' > "$tmp/b" &
   wait
+  for f in a b; do
+    # A run that failed printed no time: stop rather than average a blank (or divide by 0).
+    [[ "$(cat "$tmp/$f")" =~ ^[1-9][0-9]*$ ]] || { echo "simplify_ab: binary $f printed no time above 0 ms (see above)" >&2; exit 1; }
+  done
   echo "$(cat "$tmp/a") $(cat "$tmp/b")"
 done | awk '{ printf "A %6d ms  B %6d ms  B/A %.3f\n", $1, $2, $2 / $1; s += log($2 / $1); n++ }
-            END { printf "geometric mean B/A %.3f over %d rounds\n", exp(s / n), n }'
+            END { if (n) printf "geometric mean B/A %.3f over %d rounds\n", exp(s / n), n }'
