@@ -83,26 +83,86 @@ class IndexedMaxHeap {
 
 // N(p): each member with its redundancy_term(p, q) next to it (one array: the sets are
 // scanned far more often than they change, and the scans are memory-bound), and the terms'
-// running sum, so R(p) after a change costs O(1). `apart` remembers the DPs eq. 5 offered p
-// that do not overlap it: overlap is fixed, and the same pair is offered again and again.
+// running sum, so R(p) after a change costs O(1).
 struct NeighbourSet {
   struct Entry {
     uint32_t id;
     float term;  // single precision is plenty for ordering a heap, and halves the scans
   };
   std::vector<Entry> entries;
-  std::vector<uint32_t> apart;
   double sum = 0.0;
   double redundancy() const { return dp::redundancy(sum, entries.size()); }
   void add(uint32_t q, float term) {
     entries.push_back({q, term});
     sum += term;
   }
+  size_t find(uint32_t q) const {
+    size_t k = 0;
+    while (entries[k].id != q) ++k;
+    return k;
+  }
   void remove_at(size_t k) {
     sum -= entries[k].term;
     entries[k] = entries.back();
     entries.pop_back();
   }
+};
+
+// The pairs eq. 5 has already looked at: q2 ∈ N(q1), or found not to overlap q1 (overlap is
+// fixed, and the same pair is offered again and again). Both kinds answer known(q1, q2) for
+// a DP q1 still in the heap and any q2 not deleted, between begin(q1, p) and the next begin,
+// which returns p's slot in N(q1).
+//
+// PairMatrix: one bit a pair, n²/8 bytes, so for small components (a patch): an O(1) lookup.
+class PairMatrix {
+ public:
+  explicit PairMatrix(size_t n) : stride_((n + 63) / 64), bits_(stride_ * n, 0) {}
+  void prefetch(uint32_t) const {}
+  size_t begin(uint32_t, const NeighbourSet& s1, uint32_t p) { return s1.find(p); }
+  bool known(uint32_t q1, uint32_t q2) const { return bits_[q1 * stride_ + q2 / 64] >> (q2 % 64) & 1; }
+  // q1 and q2 met: as neighbours, or apart (both the same here).
+  void met(uint32_t q1, uint32_t q2, bool /*apart*/, bool /*q2_live*/) {
+    bits_[q1 * stride_ + q2 / 64] |= uint64_t(1) << (q2 % 64);
+    bits_[q2 * stride_ + q1 / 64] |= uint64_t(1) << (q1 % 64);
+  }
+  void popped(uint32_t) {}
+
+ private:
+  size_t stride_;
+  std::vector<uint64_t> bits_;
+};
+
+// PairStamps, for any size: each DP's list of DPs found apart; begin(q1) stamps N(q1) and
+// that list, O(|N(q1)| + |apart(q1)|). Only lists of DPs still in the heap are kept.
+class PairStamps {
+ public:
+  explicit PairStamps(size_t n) : mark_(n, 0), apart_(n) {}
+  void prefetch(uint32_t q) const { dp::prefetch(apart_[q].data()); }
+  size_t begin(uint32_t q1, const NeighbourSet& s1, uint32_t p) {
+    // Locals: the stores into mark could alias members of the same type.
+    uint32_t* const mark = mark_.data();
+    const uint32_t stamp = ++stamp_;
+    size_t at_p = 0;  // found in the same pass
+    for (size_t k = 0; k < s1.entries.size(); ++k) {
+      const uint32_t id = s1.entries[k].id;
+      mark[id] = stamp;
+      if (id == p) at_p = k;
+    }
+    for (uint32_t r : apart_[q1]) mark[r] = stamp;
+    return at_p;
+  }
+  bool known(uint32_t, uint32_t q2) const { return mark_[q2] == stamp_; }
+  void met(uint32_t q1, uint32_t q2, bool apart, bool q2_live) {
+    if (!apart) return;  // N(q1) itself records it
+    apart_[q1].push_back(q2);
+    if (q2_live) apart_[q2].push_back(q1);
+  }
+  void popped(uint32_t p) { apart_[p] = {}; }
+
+ private:
+  std::vector<uint32_t> mark_;
+  uint32_t stamp_ = 0;
+  std::vector<std::vector<uint32_t>> apart_;
 };
 
 // Counts pops over all components and reports every kEvery of them.
@@ -116,7 +176,8 @@ struct PopCounter {
 };
 
 // The greedy loop over one connected component of the neighbour graph; equal keys pop the
-// smaller order[p] first.
+// smaller order[p] first. Known is PairMatrix or PairStamps.
+template <class Known>
 class GreedyLoop {
  public:
   GreedyLoop(const std::vector<TangentRect>& rects, std::vector<std::vector<uint32_t>> neighbours,
@@ -129,30 +190,31 @@ class GreedyLoop {
   static IndexedMaxHeap initial_sets(const std::vector<TangentRect>& rects,
                                      std::vector<std::vector<uint32_t>>& neighbours,
                                      const std::vector<uint32_t>& order,
-                                     std::vector<NeighbourSet>& sets);
+                                     std::vector<NeighbourSet>& sets, Known& known);
   void delete_dp(uint32_t p);
 
   const std::vector<TangentRect>& rects_;
   std::vector<NeighbourSet> sets_;
+  Known known_;
   IndexedMaxHeap heap_;
-  // mark_[r] == stamp_: r is in N(q1) or q1's `apart` just scanned, so eq. 5 skips it in O(1).
-  std::vector<uint32_t> mark_;
-  uint32_t stamp_ = 0;
   std::vector<uint32_t> np_;     // N(p) of the DP just popped
   std::vector<uint32_t> split_;  // N(p) again, the DPs still in the heap first
 };
 
-GreedyLoop::GreedyLoop(const std::vector<TangentRect>& rects, std::vector<std::vector<uint32_t>> neighbours,
-                       const std::vector<uint32_t>& order)
+template <class Known>
+GreedyLoop<Known>::GreedyLoop(const std::vector<TangentRect>& rects,
+                              std::vector<std::vector<uint32_t>> neighbours,
+                              const std::vector<uint32_t>& order)
     : rects_(rects),
       sets_(rects.size()),
-      heap_(initial_sets(rects, neighbours, order, sets_)),
-      mark_(rects.size(), 0) {}
+      known_(rects.size()),
+      heap_(initial_sets(rects, neighbours, order, sets_, known_)) {}
 
-IndexedMaxHeap GreedyLoop::initial_sets(const std::vector<TangentRect>& rects,
-                                        std::vector<std::vector<uint32_t>>& neighbours,
-                                        const std::vector<uint32_t>& order,
-                                        std::vector<NeighbourSet>& sets) {
+template <class Known>
+IndexedMaxHeap GreedyLoop<Known>::initial_sets(const std::vector<TangentRect>& rects,
+                                               std::vector<std::vector<uint32_t>>& neighbours,
+                                               const std::vector<uint32_t>& order,
+                                               std::vector<NeighbourSet>& sets, Known& known) {
   std::vector<double> keys(rects.size());
   for (uint32_t p = 0; p < rects.size(); ++p) {
     sets[p].entries.reserve(neighbours[p].size());
@@ -162,6 +224,7 @@ IndexedMaxHeap GreedyLoop::initial_sets(const std::vector<TangentRect>& rects,
       const auto it = q < p ? std::find_if(back.begin(), back.end(), [p](const auto& e) { return e.id == p; })
                             : back.end();
       sets[p].add(q, it != back.end() ? it->term : float(redundancy_term(rects[p], rects[q])));
+      known.met(p, q, false, true);
     }
     neighbours[p] = {};
     keys[p] = sets[p].redundancy();
@@ -172,18 +235,21 @@ IndexedMaxHeap GreedyLoop::initial_sets(const std::vector<TangentRect>& rects,
 // One pop, out of line: WebAssembly engines switch to optimised code on a function's next
 // call (V8 has no on-stack replacement for it), so the work lives in a function called once
 // a pop rather than in one long loop.
-[[gnu::noinline]] void GreedyLoop::pop() {
+template <class Known>
+[[gnu::noinline]] void GreedyLoop<Known>::pop() {
   const uint32_t p = heap_.pop();
   np_.clear();
   for (const NeighbourSet::Entry& e : sets_[p].entries) np_.push_back(e.id);
   sets_[p] = NeighbourSet();
+  known_.popped(p);
   if (enclosed(rects_, p, np_)) delete_dp(p);
   else kept.push_back(p);
 }
 
 // eq. 5: p leaves its neighbours' sets, and overlapping neighbours of p become each other's
 // neighbours.
-void GreedyLoop::delete_dp(uint32_t p) {
+template <class Known>
+void GreedyLoop<Known>::delete_dp(uint32_t p) {
   // A popped DP's own set is never read again (kept ones are read as members of others'
   // sets), so only the sets of DPs still in the heap, split_[0, live), are kept up to date.
   split_.clear();
@@ -201,27 +267,15 @@ void GreedyLoop::delete_dp(uint32_t p) {
     NeighbourSet& s1 = sets_[q1];
     if (i + 1 < live) {
       prefetch(sets_[split_[i + 1]].entries.data());
-      prefetch(sets_[split_[i + 1]].apart.data());
+      known_.prefetch(split_[i + 1]);
     }
-    // Locals: the stores into mark could alias members of the same type.
-    uint32_t* const mark = mark_.data();
-    const uint32_t stamp = ++stamp_;
-    size_t at_p = 0;
-    for (size_t k = 0; k < s1.entries.size(); ++k) {
-      const uint32_t id = s1.entries[k].id;
-      mark[id] = stamp;
-      if (id == p) at_p = k;
-    }
-    s1.remove_at(at_p);
-    for (uint32_t r : s1.apart) mark[r] = stamp;
+    s1.remove_at(known_.begin(q1, s1, p));
     for (size_t j = i + 1; j < split_.size(); ++j) {
       const uint32_t q2 = split_[j];
-      if (mark[q2] == stamp) continue;
-      if (!overlaps(rects_[q1], rects_[q2])) {
-        s1.apart.push_back(q2);
-        if (j < live) sets_[q2].apart.push_back(q1);
-        continue;
-      }
+      if (known_.known(q1, q2)) continue;
+      const bool apart = !overlaps(rects_[q1], rects_[q2]);
+      known_.met(q1, q2, apart, j < live);
+      if (apart) continue;
       const float term = float(redundancy_term(rects_[q1], rects_[q2]));
       s1.add(q2, term);
       if (j < live) sets_[q2].add(q1, term);
@@ -230,10 +284,11 @@ void GreedyLoop::delete_dp(uint32_t p) {
   for (size_t i = 0; i < live; ++i) heap_.update(split_[i], sets_[split_[i]].redundancy());
 }
 
+template <class Known>
 std::vector<uint32_t> simplify_connected(const std::vector<TangentRect>& rects,
                                          std::vector<std::vector<uint32_t>> neighbours,
                                          const std::vector<uint32_t>& order, PopCounter& pops) {
-  GreedyLoop loop(rects, std::move(neighbours), order);
+  GreedyLoop<Known> loop(rects, std::move(neighbours), order);
   while (!loop.done()) {
     loop.pop();
     pops.pop();
@@ -261,7 +316,7 @@ std::vector<DifferentialPoint> shrink_rectangles(const std::vector<DifferentialP
 // still pop the lower index of `dps` first.
 std::vector<uint32_t> simplify(const std::vector<DifferentialPoint>& dps,
                                std::vector<std::vector<uint32_t>> neighbours,
-                               const SimplifyProgress& progress) {
+                               const SimplifyProgress& progress, size_t pair_matrix_limit) {
   if (neighbours.size() != dps.size())
     throw std::invalid_argument("simplify: " + std::to_string(neighbours.size()) + " neighbour sets for " +
                                 std::to_string(dps.size()) + " DPs");
@@ -287,7 +342,11 @@ std::vector<uint32_t> simplify(const std::vector<DifferentialPoint>& dps,
       part_neighbours[k] = std::move(neighbours[members[k]]);
       for (uint32_t& q : part_neighbours[k]) q = local[q];
     }
-    for (uint32_t k : simplify_connected(part, std::move(part_neighbours), members, pops)) kept.push_back(members[k]);
+    const std::vector<uint32_t> part_kept =
+        members.size() <= pair_matrix_limit
+            ? simplify_connected<PairMatrix>(part, std::move(part_neighbours), members, pops)
+            : simplify_connected<PairStamps>(part, std::move(part_neighbours), members, pops);
+    for (uint32_t k : part_kept) kept.push_back(members[k]);
   }
   if (progress) progress(dps.size(), dps.size());
   std::sort(kept.begin(), kept.end());

@@ -17,6 +17,9 @@ namespace dp {
 // (teapot 21,587 against 22,445).
 inline constexpr double kSimplifyShrink = 0.20;
 
+// A teapot patch at grid 70 is 4,900 DPs (a 3 MB matrix); 8,192 DPs make 8 MB.
+inline constexpr size_t kPairMatrixLimit = 8192;
+
 // Called with (DPs popped so far, all DPs) every few thousand pops and once at the end.
 using SimplifyProgress = std::function<void(size_t done, size_t total)>;
 
@@ -30,9 +33,12 @@ std::vector<DifferentialPoint> shrink_rectangles(const std::vector<DifferentialP
 // (eq. 5) and their R is updated. Any other DP is kept and stays in its neighbours' sets; a
 // DP without neighbours has R = 0 and is kept. `neighbours` must be symmetric, as
 // grid_neighbours and mesh_neighbours make it. Returns the kept indices, ascending.
+// Components of the neighbour graph up to pair_matrix_limit DPs remember the pairs eq. 5 has
+// looked at in a bit matrix (n²/8 bytes), larger ones in lists; the result is the same.
 std::vector<uint32_t> simplify(const std::vector<DifferentialPoint>& dps,
                                std::vector<std::vector<uint32_t>> neighbours,
-                               const SimplifyProgress& progress = {});
+                               const SimplifyProgress& progress = {},
+                               size_t pair_matrix_limit = kPairMatrixLimit);
 
 // Shrink, initial N(p), simplify. Parametric: grid_neighbours within `ring` (1: 8, 2: 24),
 // each patch on its own.

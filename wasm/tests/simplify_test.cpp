@@ -563,16 +563,19 @@ std::vector<uint32_t> plain_simplify(const std::vector<DifferentialPoint>& dps,
   return kept;
 }
 
-// The fast loop (components apart, breadth-first numbering, pairs found apart remembered,
-// each initial term computed once) keeps exactly what the plain one keeps: on a plane, where
-// every key ties, on a sphere's six patches, on a mesh and on the teapot's 32 patches.
+// The fast loop (components apart, breadth-first numbering, pairs already looked at
+// remembered in a bit matrix or in lists, each initial term computed once) keeps exactly what
+// the plain one keeps: on a plane, where every key ties, on a sphere's six patches, on a mesh
+// and on the teapot's 32 patches. Each case runs twice: with every component in a matrix, and
+// with none (a limit of 0 DPs).
 TEST(Simplify, KeepsWhatThePlainLoopKeeps) {
   const auto check = [](const std::vector<DifferentialPoint>& given, const auto& neighbours_of, const char* what) {
     const std::vector<DifferentialPoint> dps = shrink_rectangles(given, kSimplifyShrink);
     const std::vector<std::vector<uint32_t>> neighbours = neighbours_of(dps);
-    const std::vector<uint32_t> kept = simplify(dps, neighbours);
-    EXPECT_EQ(kept, plain_simplify(dps, neighbours)) << what;
-    EXPECT_LT(kept.size(), dps.size()) << what;
+    const std::vector<uint32_t> plain = plain_simplify(dps, neighbours);
+    EXPECT_LT(plain.size(), dps.size()) << what;
+    for (size_t limit : {dps.size(), size_t(0)})
+      EXPECT_EQ(simplify(dps, neighbours, {}, limit), plain) << what << ", pair matrix up to " << limit << " DPs";
   };
   for (int ring : {1, 2}) {
     check(plane_grid(15, 0.01, 0.04), [&](const auto& d) { return grid_neighbours(d, 15, ring); }, "plane");
