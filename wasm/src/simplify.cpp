@@ -109,9 +109,10 @@ struct NeighbourSet {
 };
 
 // The pairs eq. 5 has already looked at: q2 ∈ N(q1), or found not to overlap q1 (overlap is
-// fixed, and the same pair is offered again and again). Both kinds answer known(q1, q2) for
-// a DP q1 still in the heap and any q2 not deleted, between begin(q1, p) and the next begin,
-// which returns p's slot in N(q1).
+// fixed, and the same pair is offered again and again). Both kinds answer row(q1).known(q2)
+// for a DP q1 still in the heap and any q2 not deleted, between begin(q1, p) and the next
+// begin, which returns p's slot in N(q1). A row is a value: the stores into the sets between
+// its lookups cannot alias it.
 //
 // PairMatrix: one bit a pair, n²/8 bytes, so for small components (a patch): an O(1) lookup.
 class PairMatrix {
@@ -119,7 +120,11 @@ class PairMatrix {
   explicit PairMatrix(size_t n) : stride_((n + 63) / 64), bits_(stride_ * n, 0) {}
   void prefetch(uint32_t) const {}
   size_t begin(uint32_t, const NeighbourSet& s1, uint32_t p) { return s1.find(p); }
-  bool known(uint32_t q1, uint32_t q2) const { return bits_[q1 * stride_ + q2 / 64] >> (q2 % 64) & 1; }
+  struct Row {
+    const uint64_t* bits;
+    bool known(uint32_t q2) const { return bits[q2 / 64] >> (q2 % 64) & 1; }
+  };
+  Row row(uint32_t q1) const { return {&bits_[q1 * stride_]}; }
   // q1 and q2 met: as neighbours, or apart (both the same here).
   void met(uint32_t q1, uint32_t q2, bool /*apart*/, bool /*q2_live*/) {
     bits_[q1 * stride_ + q2 / 64] |= uint64_t(1) << (q2 % 64);
@@ -151,7 +156,12 @@ class PairStamps {
     for (uint32_t r : apart_[q1]) mark[r] = stamp;
     return at_p;
   }
-  bool known(uint32_t, uint32_t q2) const { return mark_[q2] == stamp_; }
+  struct Row {
+    const uint32_t* mark;
+    uint32_t stamp;
+    bool known(uint32_t q2) const { return mark[q2] == stamp; }
+  };
+  Row row(uint32_t) const { return {mark_.data(), stamp_}; }
   void met(uint32_t q1, uint32_t q2, bool apart, bool q2_live) {
     if (!apart) return;  // N(q1) itself records it
     apart_[q1].push_back(q2);
@@ -270,9 +280,10 @@ void GreedyLoop<Known>::delete_dp(uint32_t p) {
       known_.prefetch(split_[i + 1]);
     }
     s1.remove_at(known_.begin(q1, s1, p));
+    const auto row = known_.row(q1);
     for (size_t j = i + 1; j < split_.size(); ++j) {
       const uint32_t q2 = split_[j];
-      if (known_.known(q1, q2)) continue;
+      if (row.known(q2)) continue;
       const bool apart = !overlaps(rects_[q1], rects_[q2]);
       known_.met(q1, q2, apart, j < live);
       if (apart) continue;
