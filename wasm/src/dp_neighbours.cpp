@@ -24,6 +24,10 @@ std::vector<std::vector<uint32_t>> grid_neighbours(const std::vector<Differentia
     at[cell(s.patch, s.i, s.j)] = int64_t(k);
   }
 
+  // Overlaps is symmetric: each pair is tested once, from its first DP, and the answer kept
+  // in the slot (di, dj) of that DP for the other, which finds it at (−di, −dj).
+  const int side = 2 * ring + 1, slots = side * side;
+  std::vector<char> overlap(dps.size() * size_t(slots), 0);
   std::vector<std::vector<uint32_t>> out(dps.size());
   for (size_t k = 0; k < dps.size(); ++k) {
     const SampleSource& s = dps[k].src;
@@ -33,7 +37,12 @@ std::vector<std::vector<uint32_t>> grid_neighbours(const std::vector<Differentia
         const int i = s.i + di, j = s.j + dj;
         if ((di == 0 && dj == 0) || i < 0 || i >= grid || j < 0 || j >= grid) continue;
         const int64_t q = at[cell(s.patch, i, j)];
-        if (q >= 0 && overlaps(rk, TangentRect(dps[size_t(q)]))) out[k].push_back(uint32_t(q));
+        if (q < 0) continue;
+        const int slot = (di + ring) * side + (dj + ring);
+        const bool meet = size_t(q) < k ? overlap[size_t(q) * slots + (slots - 1 - slot)] != 0
+                                        : overlaps(rk, TangentRect(dps[size_t(q)]));
+        overlap[k * slots + slot] = meet;
+        if (meet) out[k].push_back(uint32_t(q));
       }
     }
   }

@@ -364,6 +364,34 @@ TEST(SimplifyNeighbours, GridRingsStayInTheirPatchAndAreSymmetric) {
   EXPECT_THROW(grid_neighbours(plane_grid(5, 1.0, 1.0), 4, 1), std::invalid_argument);
 }
 
+// Each pair's overlap is tested once and shared by its two DPs: the sets must be those of
+// testing every cell of the ring in order, on a sphere whose second ring overlaps only in
+// part, stored shuffled.
+TEST(SimplifyNeighbours, GridRingsAreTheOverlappingCellsInRingOrder) {
+  std::vector<DifferentialPoint> dps = shrink_rectangles(cube_sphere(1.0, 14, 0.02, 0.3).dps, 0.5);
+  std::mt19937 rng(5);
+  std::shuffle(dps.begin(), dps.end(), rng);
+  std::map<std::array<int, 3>, uint32_t> at;
+  for (uint32_t k = 0; k < dps.size(); ++k) at[{dps[k].src.patch, dps[k].src.i, dps[k].src.j}] = k;
+  for (int ring : {1, 2}) {
+    size_t apart = 0;
+    const auto nb = grid_neighbours(dps, 14, ring);
+    for (uint32_t p = 0; p < dps.size(); ++p) {
+      std::vector<uint32_t> expected;
+      const SampleSource& s = dps[p].src;
+      for (int di = -ring; di <= ring; ++di)
+        for (int dj = -ring; dj <= ring; ++dj) {
+          const auto it = at.find({s.patch, s.i + di, s.j + dj});
+          if ((di == 0 && dj == 0) || it == at.end()) continue;
+          if (overlaps(TangentRect(dps[p]), TangentRect(dps[it->second]))) expected.push_back(it->second);
+          else ++apart;
+        }
+      ASSERT_EQ(nb[p], expected) << "ring " << ring << ", DP " << p;
+    }
+    if (ring == 2) EXPECT_GT(apart, 0u);
+  }
+}
+
 TEST(SimplifyNeighbours, MeshOneRing) {
   const analytic::AnalyticMesh m = analytic::sphere(1.0, 500, false);
   std::vector<DifferentialPoint> dps;
