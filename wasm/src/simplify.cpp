@@ -83,13 +83,15 @@ class IndexedMaxHeap {
 
 // N(p): each member with its redundancy_term(p, q) next to it (one array: the sets are
 // scanned far more often than they change, and the scans are memory-bound), and the terms'
-// running sum, so R(p) after a change costs O(1).
+// running sum, so R(p) after a change costs O(1). `apart` is PairStamps' list, next to the
+// set it is scanned with (an array of its own cost meshes 1.6%).
 struct NeighbourSet {
   struct Entry {
     uint32_t id;
     float term;  // single precision is plenty for ordering a heap, and halves the scans
   };
   std::vector<Entry> entries;
+  std::vector<uint32_t> apart;
   double sum = 0.0;
   double redundancy() const { return dp::redundancy(sum, entries.size()); }
   void add(uint32_t q, float term) {
@@ -117,7 +119,7 @@ struct NeighbourSet {
 // PairMatrix: one bit a pair, n²/8 bytes, so for small components (a patch): an O(1) lookup.
 class PairMatrix {
  public:
-  explicit PairMatrix(size_t n) : stride_((n + 63) / 64), bits_(stride_ * n, 0) {}
+  PairMatrix(size_t n, std::vector<NeighbourSet>&) : stride_((n + 63) / 64), bits_(stride_ * n, 0) {}
   void prefetch(uint32_t) const {}
   size_t begin(uint32_t, const NeighbourSet& s1, uint32_t p) { return s1.find(p); }
   struct Row {
@@ -130,20 +132,20 @@ class PairMatrix {
     bits_[q1 * stride_ + q2 / 64] |= uint64_t(1) << (q2 % 64);
     bits_[q2 * stride_ + q1 / 64] |= uint64_t(1) << (q1 % 64);
   }
-  void popped(uint32_t) {}
 
  private:
   size_t stride_;
   std::vector<uint64_t> bits_;
 };
 
-// PairStamps, for any size: each DP's list of DPs found apart; begin(q1) stamps N(q1) and
-// that list, O(|N(q1)| + |apart(q1)|). Only lists of DPs still in the heap are kept.
+// PairStamps, for any size: each DP's list of DPs found apart, in its NeighbourSet; begin(q1)
+// stamps N(q1) and that list, O(|N(q1)| + |apart(q1)|). Only lists of DPs still in the heap
+// are kept (a popped DP's set is emptied).
 class PairStamps {
  public:
-  explicit PairStamps(size_t n) : mark_(n, 0), apart_(n) {}
-  void prefetch(uint32_t q) const { dp::prefetch(apart_[q].data()); }
-  size_t begin(uint32_t q1, const NeighbourSet& s1, uint32_t p) {
+  PairStamps(size_t n, std::vector<NeighbourSet>& sets) : mark_(n, 0), sets_(sets) {}
+  void prefetch(uint32_t q) const { dp::prefetch(sets_[q].apart.data()); }
+  size_t begin(uint32_t, const NeighbourSet& s1, uint32_t p) {
     // Locals: the stores into mark could alias members of the same type.
     uint32_t* const mark = mark_.data();
     const uint32_t stamp = ++stamp_;
@@ -153,7 +155,7 @@ class PairStamps {
       mark[id] = stamp;
       if (id == p) at_p = k;
     }
-    for (uint32_t r : apart_[q1]) mark[r] = stamp;
+    for (uint32_t r : s1.apart) mark[r] = stamp;
     return at_p;
   }
   struct Row {
@@ -164,15 +166,14 @@ class PairStamps {
   Row row(uint32_t) const { return {mark_.data(), stamp_}; }
   void met(uint32_t q1, uint32_t q2, bool apart, bool q2_live) {
     if (!apart) return;  // N(q1) itself records it
-    apart_[q1].push_back(q2);
-    if (q2_live) apart_[q2].push_back(q1);
+    sets_[q1].apart.push_back(q2);
+    if (q2_live) sets_[q2].apart.push_back(q1);
   }
-  void popped(uint32_t p) { apart_[p] = {}; }
 
  private:
   std::vector<uint32_t> mark_;
   uint32_t stamp_ = 0;
-  std::vector<std::vector<uint32_t>> apart_;
+  std::vector<NeighbourSet>& sets_;
 };
 
 // Counts pops over all components and reports every kEvery of them.
@@ -217,7 +218,7 @@ GreedyLoop<Known>::GreedyLoop(const std::vector<TangentRect>& rects,
                               const std::vector<uint32_t>& order)
     : rects_(rects),
       sets_(rects.size()),
-      known_(rects.size()),
+      known_(rects.size(), sets_),
       heap_(initial_sets(rects, neighbours, order, sets_, known_)) {}
 
 template <class Known>
@@ -251,7 +252,6 @@ template <class Known>
   np_.clear();
   for (const NeighbourSet::Entry& e : sets_[p].entries) np_.push_back(e.id);
   sets_[p] = NeighbourSet();
-  known_.popped(p);
   if (enclosed(rects_, p, np_)) delete_dp(p);
   else kept.push_back(p);
 }
