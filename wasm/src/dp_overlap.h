@@ -23,7 +23,7 @@ inline bool clip_to_rectangle(const Eigen::Vector2d& p0, const Eigen::Vector2d& 
       if (std::abs(p0[axis]) > half[axis]) return false;  // parallel to the slab, outside
       continue;
     }
-    const double inv = 1.0 / d;  // one division, not two: the enclosure test is division-bound
+    const double inv = 1.0 / d;  // one division, not two (the enclosure test clips millions)
     const double lo = (-half[axis] - p0[axis]) * inv, hi = (half[axis] - p0[axis]) * inv;
     t0 = std::max(t0, std::min(lo, hi));
     t1 = std::min(t1, std::max(lo, hi));

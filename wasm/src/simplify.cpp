@@ -112,7 +112,7 @@ struct NeighbourSet {
 
 // The pairs eq. 5 has already looked at: q2 ∈ N(q1), or found not to overlap q1 (overlap is
 // fixed, and the same pair is offered again and again). Both kinds answer row(q1).known(q2)
-// for a DP q1 still in the heap and any q2 not deleted, between begin(q1, p) and the next
+// for a DP q1 still in the heap and any q2 not deleted, between begin(N(q1), p) and the next
 // begin, which returns p's slot in N(q1). A row is a value: the stores into the sets between
 // its lookups cannot alias it.
 //
@@ -121,7 +121,7 @@ class PairMatrix {
  public:
   PairMatrix(size_t n, std::vector<NeighbourSet>&) : stride_((n + 63) / 64), bits_(stride_ * n, 0) {}
   void prefetch(uint32_t) const {}
-  size_t begin(uint32_t, const NeighbourSet& s1, uint32_t p) { return s1.find(p); }
+  size_t begin(const NeighbourSet& s1, uint32_t p) { return s1.find(p); }
   struct Row {
     const uint64_t* bits;
     bool known(uint32_t q2) const { return bits[q2 / 64] >> (q2 % 64) & 1; }
@@ -138,14 +138,14 @@ class PairMatrix {
   std::vector<uint64_t> bits_;
 };
 
-// PairStamps, for any size: each DP's list of DPs found apart, in its NeighbourSet; begin(q1)
+// PairStamps, for any size: each DP's list of DPs found apart, in its NeighbourSet; begin(N(q1), p)
 // stamps N(q1) and that list, O(|N(q1)| + |apart(q1)|). Only lists of DPs still in the heap
 // are kept (a popped DP's set is emptied).
 class PairStamps {
  public:
   PairStamps(size_t n, std::vector<NeighbourSet>& sets) : mark_(n, 0), sets_(sets) {}
   void prefetch(uint32_t q) const { dp::prefetch(sets_[q].apart.data()); }
-  size_t begin(uint32_t, const NeighbourSet& s1, uint32_t p) {
+  size_t begin(const NeighbourSet& s1, uint32_t p) {
     // Locals: the stores into mark could alias members of the same type.
     uint32_t* const mark = mark_.data();
     const uint32_t stamp = ++stamp_;
@@ -279,7 +279,7 @@ void GreedyLoop<Known>::delete_dp(uint32_t p) {
       prefetch(sets_[split_[i + 1]].entries.data());
       known_.prefetch(split_[i + 1]);
     }
-    s1.remove_at(known_.begin(q1, s1, p));
+    s1.remove_at(known_.begin(s1, p));
     const auto row = known_.row(q1);
     for (size_t j = i + 1; j < split_.size(); ++j) {
       const uint32_t q2 = split_[j];
