@@ -138,9 +138,9 @@ class PairMatrix {
   std::vector<uint64_t> bits_;
 };
 
-// PairStamps, for any size: each DP's list of DPs found apart, in its NeighbourSet; begin(N(q1), p)
-// stamps N(q1) and that list, O(|N(q1)| + |apart(q1)|). Only lists of DPs still in the heap
-// are kept (a popped DP's set is emptied).
+// PairStamps, for any size: each DP's list of DPs found apart, in its NeighbourSet;
+// begin(N(q1), p) stamps N(q1) and that list, O(|N(q1)| + |apart(q1)|). Only lists of DPs
+// still in the heap are kept (a popped DP's set is emptied).
 class PairStamps {
  public:
   PairStamps(size_t n, std::vector<NeighbourSet>& sets) : mark_(n, 0), sets_(sets) {}
