@@ -47,23 +47,6 @@ if(EMSCRIPTEN)
   add_compile_options(${DP_WASM_EH} -msimd128)
 endif()
 
-# The native build runs where it is built (tests, benchmarks, the native CLI; browsers get
-# the WebAssembly build), so it may use the build machine's whole instruction set: the
-# teapot's simplification takes 0.962 of the time (bench/simplify_ab.sh, 10 rounds). Our own
-# arithmetic is not contracted into fused multiply-adds, so it rounds as before and the
-# teapot's, Igea's and spot's .dp files are byte-identical; Eigen's matrix kernels use FMA
-# where the CPU has it, and the bunny's, fandisk's and suzanne's curvature fits then differ in
-# a few quantised codes (36 of the bunny's 176,874 bytes), every count unchanged. sqrt sets
-# no errno, which nothing reads. A build folder carried to another machine wants
-# -DDP_NATIVE_ARCH=OFF.
-option(DP_NATIVE_ARCH "Native build: -march=native" ON)
-if(NOT EMSCRIPTEN)
-  add_compile_options(-ffp-contract=off -fno-math-errno)
-  if(DP_NATIVE_ARCH)
-    add_compile_options(-march=native)
-  endif()
-endif()
-
 # OpenMesh Core (BSD-3), static, with OM_STATIC_BUILD so its IO readers register themselves.
 file(GLOB_RECURSE OPENMESH_CORE_SOURCES "${OPENMESH_SRC}/src/OpenMesh/Core/*.cc")
 add_library(openmesh_core STATIC ${OPENMESH_CORE_SOURCES})
