@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Samples one build's simplification time over a stretch of the day: this VM's host moves
-# the same binary's timings by half within minutes, so one run (or one burst of runs) says
-# more about the hour than about the code. Runs simplify_bench on one core every INTERVAL
-# seconds for MINUTES minutes, prints each sample (wall-clock time, simplification ms in
-# thread CPU time), then the minimum, median and maximum and how many samples were within
-# TARGET ms. Keep the other core idle while it runs: a build there slows the samples.
+# the same binary's timings by half and more within minutes, so one run (or one burst of
+# runs) says more about the hour than about the code. Runs simplify_bench on one core
+# every INTERVAL seconds for MINUTES minutes, prints each sample (wall-clock time,
+# simplification ms in thread CPU time), then the minimum, median and maximum and how many
+# samples were within TARGET ms. Keep the other core idle while it runs: a build there
+# slows the samples.
 #   bench/simplify_over_time.sh <simplify_bench> <model> <minutes> [interval s (60)]
 #                               [target ms (1500)] [simplify_bench flags...]
 # e.g. bench/simplify_over_time.sh build/native/simplify_bench ../shared/models/teapot.bpt \
