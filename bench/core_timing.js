@@ -23,6 +23,9 @@ const cases = [
 const stages = ['parse', 'curvature', 'sizing', 'simplify'];
 const median = (xs) => xs.slice().sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
+const stageTime = (report, stage) =>
+  stage === 'total' ? stages.reduce((sum, s) => sum + report.timings_ms[s], 0) : report.timings_ms[stage];
+
 function medianTimings(reports) {
   const t = {};
   for (const s of stages) t[s] = median(reports.map((r) => r.timings_ms[s]));
@@ -37,29 +40,40 @@ for (const c of cases) {
   const bytes = readFileSync(file);
   const nativeReports = [];
   const wasmReports = [];
-  for (let i = 0; i < runs; i++) {
+  const runNative = () => {
     const n = spawnSync(native, [file], { encoding: 'utf8' });
     if (n.status !== 0) throw new Error(`dp_native ${c.file}: ${n.stderr}`);
     nativeReports.push(JSON.parse(n.stdout.trim()));
+  };
+  const runWasm = () => {
     const w = core.build(bytes, c.file, {}, undefined);
     if (!w.ok) throw new Error(w.error);
     wasmReports.push(JSON.parse(w.report));
+  };
+  // Back to back, first one then the other first, so each pair shares the host's speed.
+  for (let i = 0; i < runs; i++) {
+    if (i % 2) { runWasm(); runNative(); } else { runNative(); runWasm(); }
   }
   // One build in a fresh instance: its memory after the build is the build's peak heap.
   const fresh = await createCoreInstance();
   if (!fresh.build(bytes, c.file, {}, undefined).ok) throw new Error(`${c.file}: build failed`);
+  // The host's speed moves within seconds: a ratio of two medians taken apart swings by ±0.15
+  // from one call to the next, the median of each pair's own ratio far less.
+  const pairedRatio = (stage) => median(nativeReports.map((n, i) => stageTime(wasmReports[i], stage) / stageTime(n, stage)));
   rows.push({ name: c.name, dps: nativeReports[0].dps_before, native: medianTimings(nativeReports),
-    wasm: medianTimings(wasmReports), wasmMB: fresh.HEAP8.length / 2 ** 20 });
+    wasm: medianTimings(wasmReports), ratio: pairedRatio('total'), simplifyRatio: pairedRatio('simplify'),
+    wasmMB: fresh.HEAP8.length / 2 ** 20 });
 }
 
 const pad = (s, n) => String(s).padStart(n);
-console.log(`median of ${runs} runs, milliseconds (wall clock); ratio = WASM / native (total, and simplify alone);`);
+console.log(`median of ${runs} runs, milliseconds (wall clock); ratio = WASM / native (total, and simplify alone),`);
+console.log('  the median of each back-to-back pair\'s own ratio;');
 console.log('wasm MB: the WebAssembly memory after one build in a fresh instance (it only grows: the peak)');
 console.log(['model'.padEnd(17), pad('DPs', 8), ...stages.flatMap((s) => [pad(`${s} nat`, 14), pad(`${s} wasm`, 14)]),
   pad('total nat', 10), pad('total wasm', 11), pad('ratio', 6), pad('simplify', 8), pad('wasm MB', 8)].join(' '));
 for (const r of rows) {
   console.log([r.name.padEnd(17), pad(r.dps, 8),
     ...stages.flatMap((s) => [pad(r.native[s].toFixed(1), 14), pad(r.wasm[s].toFixed(1), 14)]),
-    pad(r.native.total.toFixed(1), 10), pad(r.wasm.total.toFixed(1), 11), pad((r.wasm.total / r.native.total).toFixed(2), 6),
-    pad((r.wasm.simplify / r.native.simplify).toFixed(2), 8), pad(r.wasmMB.toFixed(0), 8)].join(' '));
+    pad(r.native.total.toFixed(1), 10), pad(r.wasm.total.toFixed(1), 11), pad(r.ratio.toFixed(2), 6),
+    pad(r.simplifyRatio.toFixed(2), 8), pad(r.wasmMB.toFixed(0), 8)].join(' '));
 }
