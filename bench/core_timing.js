@@ -10,7 +10,7 @@ import { parseArgs } from 'node:util';
 import { createCoreInstance, loadCore } from '../cli/core_node.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const models = path.resolve(root, '..', 'shared', 'models');
+const models = path.join(root, 'tests', 'fixtures', 'models');
 const native = path.join(root, 'build', 'native', 'dp_native');
 const { values } = parseArgs({ options: { runs: { type: 'string', default: '3' } } });
 const runs = Number(values.runs);

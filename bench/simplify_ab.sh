@@ -5,7 +5,7 @@
 # then the geometric mean of B/A. A against itself gives the noise: within ±0.5% here.
 #   bench/simplify_ab.sh <binary A> <binary B> <model> [rounds (4)] [simplify_bench flags...]
 # e.g. bench/simplify_ab.sh /tmp/old/simplify_bench build/native/simplify_bench \
-#        ../shared/models/teapot.bpt 4 --ring 1
+#        tests/fixtures/models/teapot.bpt 4 --ring 1
 # The time is that of simplify_bench's last table row: give patches --ring 1 or --ring 2.
 set -euo pipefail
 if [ $# -lt 3 ]; then

@@ -8,7 +8,7 @@
 # slows the samples.
 #   bench/simplify_over_time.sh <simplify_bench> <model> <minutes> [interval s (60)]
 #                               [target ms (1500)] [simplify_bench flags...]
-# e.g. bench/simplify_over_time.sh build/native/simplify_bench ../shared/models/teapot.bpt \
+# e.g. bench/simplify_over_time.sh build/native/simplify_bench tests/fixtures/models/teapot.bpt \
 #        60 60 1500 --ring 1
 # The time is that of simplify_bench's last table row: give patches --ring 1 or --ring 2.
 set -euo pipefail

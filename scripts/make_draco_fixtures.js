@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // Real Draco files for the app's tests (tests/app_draco.test.js), made from
-// ../shared/models/spot.obj with real encoders:
+// tests/fixtures/models/spot.obj with real encoders:
 //   tests/fixtures/spot.drc        a bare Draco mesh (draco3d's encoder: edgebreaker,
 //                                  positions quantised to 16 bits, texture coordinates to 12)
 //   tests/fixtures/spot-draco.glb  a glTF binary whose mesh is KHR_draco_mesh_compression
@@ -18,7 +18,7 @@ import { parseArgs } from 'node:util';
 import draco3d from 'draco3d';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-export const SPOT_OBJ = path.resolve(root, '..', 'shared', 'models', 'spot.obj');
+export const SPOT_OBJ = path.join(root, 'tests', 'fixtures', 'models', 'spot.obj');
 export const FIXTURES = path.join(root, 'tests', 'fixtures');
 const QUANT = { position: 16, texcoord: 12 };
 

@@ -19,7 +19,7 @@ import { DEFAULT_BUILD, coreOptions } from '../web/app/build_options.js';
 export { DEFAULT_BUILD, coreOptions };
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-export const models = path.resolve(root, '..', 'shared', 'models');
+export const models = path.join(root, 'tests', 'fixtures', 'models');
 export const BACKGROUND = [24, 26, 31]; // web/app/viewer.js
 
 /**

@@ -6,7 +6,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-export const models = path.resolve(root, '..', 'shared', 'models');
+export const models = path.join(root, 'tests', 'fixtures', 'models');
 export const cli = path.join(root, 'bin', 'diffpoints.js');
 
 export function run(args, options = {}) {

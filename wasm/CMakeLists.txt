@@ -90,7 +90,7 @@ else()
   add_executable(dpcore_tests ${DP_TESTS})
   target_link_libraries(dpcore_tests PRIVATE dpcore GTest::gtest_main)
   target_compile_definitions(dpcore_tests PRIVATE
-    DP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../shared/models")
+    DP_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../tests/fixtures/models")
   include(GoogleTest)
   gtest_discover_tests(dpcore_tests DISCOVERY_TIMEOUT 60)
 endif()

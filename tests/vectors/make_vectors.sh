@@ -3,7 +3,7 @@
 # each (inspect --points: the header line, then one JSON object per DP).
 set -euo pipefail
 cd "$(dirname "$0")"
-models=../../../shared/models
+models=../fixtures/models
 cli=../../bin/diffpoints.js
 node $cli build $models/teapot.bpt --grid 3 -o teapot_grid3_packed.dp >/dev/null
 node $cli build $models/teapot.bpt --grid 3 --raw -o teapot_grid3_raw.dp >/dev/null

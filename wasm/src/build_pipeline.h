@@ -14,7 +14,7 @@ namespace dp {
 enum class SourceKind { Mesh, Parametric };
 enum class CurvatureEstimator { Quadric, Taubin };
 
-// Defaults, chosen to be hole-free on every model in shared/models (docs/PARAMETERS.md).
+// Defaults, chosen to be hole-free on every model in tests/fixtures/models (docs/PARAMETERS.md).
 struct BuildOptions {
   double eps = 0.02;              // maximum principal error, 0 < eps <= 1
   double delta = 0.0;             // maximum principal width; <= 0: delta_fraction × diagonal

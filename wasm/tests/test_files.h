@@ -1,4 +1,4 @@
-// Reading the shared test models (DP_MODELS_DIR); empty when a file is missing.
+// Reading the test models (DP_MODELS_DIR = tests/fixtures/models); empty when a file is missing.
 #pragma once
 #include <fstream>
 #include <sstream>
