@@ -8,31 +8,63 @@ import { fileURLToPath } from 'node:url';
 import { CompressionCache } from './compression.js';
 import { sendJson, sendText } from './respond.js';
 import { downloadScene } from './scene_download.js';
-import { DEFAULT_MAX_UPLOAD_BYTES, uploadScene } from './scene_upload.js';
+import { DEFAULT_MAX_UPLOAD_BYTES, refuse, uploadScene } from './scene_upload.js';
 import { serveStatic } from './static_files.js';
+import { UploadBudget } from './upload_budget.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 
+// What each folder may serve (static_files.js): web/, shaders/ and public/ are the app's own;
+// of the rest only what the page loads, never build-system files or package sources.
+const under = (...dirs) => (rel) => dirs.some((dir) => rel.startsWith(dir));
+const only = (...files) => (rel) => files.includes(rel);
+// The core as the browser loads it (web/core_worker.js): not CMake's files, nor libdpcore.a.
+const CORE_FILE = /^dpcore_\w+\.(?:mjs|wasm)$/;
+
 export const APP_MOUNTS = [
-  ['/node_modules/three/', path.join(root, 'node_modules', 'three')],
-  ['/node_modules/lil-gui/', path.join(root, 'node_modules', 'lil-gui')],
-  ['/node_modules/draco3d/', path.join(root, 'node_modules', 'draco3d')], // the .drc decoder (web/app/gltf_to_mesh.js)
+  // The import map of web/index.html: `three` (build/three.module.js and the chunk it
+  // imports) and `three/addons/` (examples/jsm/, which holds the Draco decoder too).
+  ['/node_modules/three/', path.join(root, 'node_modules', 'three'), (rel) => /^build\/[\w.]+\.js$/.test(rel) || rel.startsWith('examples/jsm/')],
+  ['/node_modules/lil-gui/', path.join(root, 'node_modules', 'lil-gui'), under('dist/')],
+  // The .drc decoder: DRACO3D_FILES of web/app/gltf_to_mesh.js.
+  ['/node_modules/draco3d/', path.join(root, 'node_modules', 'draco3d'), only('draco_decoder_nodejs.js', 'draco_decoder.wasm')],
   ['/shaders/', path.join(root, 'shaders')],
   ['/public/', path.join(root, 'public')],
-  ['/wasm/', path.join(root, 'build', 'wasm')],
+  ['/wasm/', path.join(root, 'build', 'wasm'), (rel) => CORE_FILE.test(rel)],
   ['/', path.join(root, 'web')],
 ];
 
 // The whole path is matched, undecoded: nothing but 64 hex digits reaches the store.
 const SCENE_PATH = /^\/scenes\/([0-9a-f]{64})\.dp$/;
 
+export const UPLOAD_DEFAULTS = {
+  uploadBudgetBytes: 256 << 20,
+  uploadTimeoutMs: 300_000,
+  minUploadBytesPerSecond: 4 << 10,
+  uploadRateWindowMs: 10_000,
+};
+
 /**
  * @param {object} [options]
  * @param {object} [options.store] a scene store (server/scene_store.js); without one the
  *   scene routes answer 503 / 404 and only the app is served
- * @param {number} [options.maxUploadBytes]
+ * @param {number} [options.maxUploadBytes] the largest scene accepted (413 past it)
+ * @param {number} [options.uploadBudgetBytes] what all uploads in progress may hold
+ *   together (503 with Retry-After past it); at least maxUploadBytes
+ * @param {number} [options.uploadTimeoutMs] the longest an upload's body may take (408)
+ * @param {number} [options.minUploadBytesPerSecond] the slowest an upload may be, over
+ *   each uploadRateWindowMs (408)
+ * @param {number} [options.uploadRateWindowMs]
  */
-export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPLOAD_BYTES } = {}) {
+export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPLOAD_BYTES, ...options } = {}) {
+  const o = { ...UPLOAD_DEFAULTS, ...options };
+  const uploads = {
+    maxBytes: maxUploadBytes,
+    budget: new UploadBudget(Math.max(o.uploadBudgetBytes, maxUploadBytes)),
+    timeoutMs: o.uploadTimeoutMs,
+    minBytesPerSecond: o.minUploadBytesPerSecond,
+    windowMs: o.uploadRateWindowMs,
+  };
   const cache = new CompressionCache();
 
   async function route(req, res) {
@@ -43,7 +75,7 @@ export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPL
     if (pathname === '/api/scenes') {
       if (req.method !== 'POST') return sendJson(res, 405, { error: 'use POST' }, { Allow: 'POST' });
       if (!store) return sendJson(res, 503, { error: 'this server has no scene store' });
-      return uploadScene(req, res, store, maxUploadBytes);
+      return uploadScene(req, res, store, uploads);
     }
     if (pathname.startsWith('/api/')) return sendJson(res, 404, { error: 'no such endpoint' });
     if (pathname.startsWith('/scenes/')) {
@@ -60,11 +92,15 @@ export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPL
     route(req, res).catch((e) => {
       process.stderr.write(`diffpoints serve: ${req.method} ${req.url}: ${e && e.stack ? e.stack : e}\n`);
       if (res.headersSent) res.destroy();
-      else sendJson(res, 500, { error: 'internal error' }, { Connection: 'close' });
+      else refuse(req, res, 500, 'internal error', {}, maxUploadBytes);
     });
   }
 
   const server = http.createServer(handle);
+  // node's own limit on a whole request, a backstop behind the upload's (which answers
+  // first, and says why).
+  server.requestTimeout = o.uploadTimeoutMs + 10_000;
+  server.headersTimeout = Math.min(server.headersTimeout, server.requestTimeout);
   // Expect: 100-continue: a client declaring an oversized upload hears 413 before it
   // sends a byte (node would otherwise say 100 Continue first).
   server.on('checkContinue', (req, res) => {

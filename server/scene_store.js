@@ -12,6 +12,9 @@
 // LocalSceneStore (a directory) is the default; S3SceneStore the path beyond one machine.
 import path from 'node:path';
 
+/** The store has no room for a new scene (a full disk, a quota): the upload answers 507. */
+export class StoreFullError extends Error {}
+
 /** A scene id: the full lowercase hex SHA-256, so it can only ever name a scene. */
 export const SCENE_ID = /^[0-9a-f]{64}$/;
 

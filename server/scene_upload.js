@@ -1,47 +1,57 @@
 // POST /api/scenes: the body is a `.dp` file. It is validated whole by the same decoder
 // the browser uses, while it streams to the store, so an invalid or oversized file is
-// refused without ever being held in memory or becoming a scene.
+// refused without ever becoming a scene, and what an upload holds in memory is bounded
+// by the upload budget (server/upload_body.js).
 import { DPDecoder, DPFormatError } from '../web/render/dp_decoder.js';
+import { closeLingering } from './lingering_close.js';
 import { sendJson } from './respond.js';
+import { StoreFullError } from './scene_store.js';
+import { UploadRefusal, overBudget, uploadBody } from './upload_body.js';
 
 export const DEFAULT_MAX_UPLOAD_BYTES = 64 << 20;
 
-class TooLarge extends Error {}
-
-// The request's bytes, checked as they pass; throws before the last one is yielded if the
-// file is invalid, so the store never commits it.
-async function* validated(req, maxBytes, decoder) {
-  let size = 0;
-  // destroyOnReturn false: refusing the body must not destroy the socket the 400 or 413
-  // still has to go out on.
-  for await (const chunk of req.iterator({ destroyOnReturn: false })) {
-    size += chunk.length;
-    if (size > maxBytes) throw new TooLarge(`the file exceeds the upload limit of ${maxBytes} bytes`);
+// The bytes of the body, checked as they pass; throws before the last one is yielded if
+// the file is invalid, so the store never commits it.
+async function* validated(chunks, decoder) {
+  for await (const chunk of chunks) {
     decoder.feed(chunk);
     yield chunk;
   }
   decoder.end();
 }
 
-// A refusal, maybe mid-body: close the connection rather than read the rest of the body.
-function refuse(res, status, error) {
-  sendJson(res, status, { error }, { Connection: 'close' });
+// A refusal, maybe mid-body: answered, then the connection closes lingering
+// (server/lingering_close.js) so that a client still sending its body reads the answer.
+export function refuse(req, res, status, error, headers = {}, maxDrainBytes = DEFAULT_MAX_UPLOAD_BYTES) {
+  closeLingering(req, maxDrainBytes);
+  sendJson(res, status, { error }, { ...headers, Connection: 'close' });
 }
 
-export async function uploadScene(req, res, store, maxBytes) {
+/** limits: { maxBytes, budget, timeoutMs, minBytesPerSecond, windowMs } (server/upload_body.js) */
+export async function uploadScene(req, res, store, limits) {
+  const { maxBytes, budget } = limits;
+  const no = (status, error, headers) => refuse(req, res, status, error, headers, maxBytes);
   const encoding = req.headers['content-encoding'];
-  if (encoding && encoding !== 'identity') return refuse(res, 415, `unsupported Content-Encoding '${encoding}'`);
+  if (encoding && encoding !== 'identity') return no(415, `unsupported Content-Encoding '${encoding}'`);
   const declared = req.headers['content-length'] === undefined ? undefined : Number(req.headers['content-length']);
-  if (declared > maxBytes) return refuse(res, 413, `the file exceeds the upload limit of ${maxBytes} bytes`);
+  if (declared > maxBytes) return no(413, `the file exceeds the upload limit of ${maxBytes} bytes`);
+  const held = { bytes: declared ?? 0 };
+  if (!budget.take(held.bytes)) {
+    const { status, message, headers } = overBudget();
+    return no(status, message, headers);
+  }
   const decoder = new DPDecoder({ totalBytes: declared });
   let stored;
   try {
-    stored = await store.put(validated(req, maxBytes, decoder));
+    stored = await store.put(validated(uploadBody(req, limits, held), decoder));
   } catch (e) {
     if (req.destroyed && !req.complete) return; // the client went away: nobody to answer
-    if (e instanceof DPFormatError) return refuse(res, 400, e.message);
-    if (e instanceof TooLarge) return refuse(res, 413, e.message);
+    if (e instanceof DPFormatError) return no(400, e.message);
+    if (e instanceof UploadRefusal) return no(e.status, e.message, e.headers);
+    if (e instanceof StoreFullError) return no(507, e.message);
     throw e;
+  } finally {
+    budget.give(held.bytes);
   }
   const scene = `/scenes/${stored.id}.dp`;
   sendJson(res, stored.created ? 201 : 200, { id: stored.id, url: `/?scene=${stored.id}`, scene }, { Location: scene });

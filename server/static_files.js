@@ -1,8 +1,9 @@
 // Static files of the app: URL prefixes mapped onto repository folders, with MIME types
 // (application/wasm for streaming compilation), compressed text assets, revalidation by
-// ETag, and no way out of those folders.
+// ETag, and no way out of those folders: a mount may serve only an allow-list of its files,
+// and a symlink that leads out of its folder is not followed.
 import { createReadStream } from 'node:fs';
-import { stat } from 'node:fs/promises';
+import { realpath, stat } from 'node:fs/promises';
 import path from 'node:path';
 import { pipeline } from 'node:stream';
 import { COMPRESSIBLE, pickEncoding } from './compression.js';
@@ -25,8 +26,10 @@ export const MIME_TYPES = {
   '.obj': 'text/plain; charset=utf-8',
 };
 
-// mounts: [['/wasm/', '/abs/build/wasm'], ['/', '/abs/web'], ...], longest prefix first.
-// urlPath is the request's path, still percent-encoded.
+// mounts: [['/wasm/', '/abs/build/wasm', allow?], ['/', '/abs/web'], ...], longest prefix
+// first; `allow(rel)`, if given, says which files of the folder are served ('a/b.js',
+// relative, normalised). urlPath is the request's path, still percent-encoded.
+// Returns { file, dir } (dir: the mount's folder) or null.
 export function resolveStatic(mounts, urlPath) {
   let decoded;
   try {
@@ -37,21 +40,29 @@ export function resolveStatic(mounts, urlPath) {
   // A backslash is an ordinary byte on POSIX but a separator to some clients and tools:
   // no file of the app has one, so it can only be an attempt at confusion.
   if (decoded.includes('\0') || decoded.includes('\\')) return null;
-  for (const [prefix, dir] of mounts) {
+  for (const [prefix, dir, allow] of mounts) {
     if (!decoded.startsWith(prefix)) continue;
     const rest = decoded.slice(prefix.length) || 'index.html';
     const file = path.resolve(dir, '.' + path.posix.normalize('/' + rest));
     if (file !== dir && !file.startsWith(dir + path.sep)) return null;
-    return file;
+    if (allow && !allow(path.relative(dir, file).split(path.sep).join('/'))) return null;
+    return { file, dir };
   }
   return null;
 }
 
+// Whether `file`, symlinks resolved, still lies inside `dir` (symlinks resolved too).
+async function staysInside(file, dir) {
+  const [realFile, realDir] = await Promise.all([realpath(file), realpath(dir)]).catch(() => [null, null]);
+  return realFile !== null && realFile.startsWith(realDir + path.sep);
+}
+
 /** Serves GET/HEAD of a static file; false when there is none at that path. */
 export async function serveStatic(mounts, urlPath, req, res, cache) {
-  const file = resolveStatic(mounts, urlPath);
-  const info = file && (await stat(file).catch(() => null));
-  if (!info || !info.isFile()) return false;
+  const found = resolveStatic(mounts, urlPath);
+  const info = found && (await stat(found.file).catch(() => null));
+  if (!info || !info.isFile() || !(await staysInside(found.file, found.dir))) return false;
+  const { file } = found;
   const ext = path.extname(file).toLowerCase();
   // Weak: the same tag covers every encoding of this version of the file.
   const etag = `W/"${info.size.toString(16)}-${Math.floor(info.mtimeMs).toString(16)}"`;
