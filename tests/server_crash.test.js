@@ -3,60 +3,27 @@
 // complete scenes may be there or be served, and the leftovers are cleaned at start.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import http from 'node:http';
-import { existsSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { readdirSync, readFileSync, rmSync, statSync, writeFileSync, existsSync } from 'node:fs';
 import path from 'node:path';
-import { cli, tempDir } from './cli_helpers.js';
-import { request, json, sha256, syntheticScene } from './server_helpers.js';
+import { tempDir } from './cli_helpers.js';
+import { request, json, sha256, syntheticScene, spawnServe, killed, killServers, until } from './server_helpers.js';
 
 const parent = tempDir();
 const store = path.join(parent, 'store');
-const children = new Set();
 after(() => {
-  for (const child of children) child.kill('SIGKILL');
+  killServers();
   rmSync(parent, { recursive: true, force: true });
 });
 
-// Starts `diffpoints serve` on an ephemeral port; resolves { child, port } once it listens.
-function serve() {
-  const child = spawn(process.execPath, [cli, 'serve', '--port', '0', '--store', store], { stdio: ['ignore', 'pipe', 'inherit'] });
-  children.add(child);
-  child.once('exit', () => children.delete(child));
-  return new Promise((resolve, reject) => {
-    let out = '';
-    const timer = setTimeout(() => reject(new Error(`the server did not start: ${out}`)), 20000);
-    child.stdout.on('data', (d) => {
-      out += d;
-      const m = /serving http:\/\/127\.0\.0\.1:(\d+)\//.exec(out);
-      if (m) {
-        clearTimeout(timer);
-        resolve({ child, port: Number(m[1]) });
-      }
-    });
-    child.once('exit', (code) => reject(new Error(`the server exited (${code}): ${out}`)));
-  });
-}
-
-const killed = (child) => new Promise((resolve) => {
-  child.once('exit', resolve);
-  child.kill('SIGKILL');
-});
-
-async function until(what, predicate, ms = 10000) {
-  for (const deadline = Date.now() + ms; Date.now() < deadline;) {
-    if (predicate()) return;
-    await new Promise((resolve) => setTimeout(resolve, 20));
-  }
-  throw new Error(`timed out waiting for ${what}`);
-}
+const serve = () => spawnServe(['--store', store]);
 
 const incoming = () => readdirSync(path.join(store, '.incoming'));
 const scenes = () => readdirSync(store).filter((n) => n.endsWith('.dp')).sort();
 
 test('a kill -9 mid-upload leaves no partial scene, and the restart cleans up', async () => {
   const kept = syntheticScene(3);
-  const scene = syntheticScene(4, 3000);
+  const scene = syntheticScene(4, 40000); // 2.5 MB: more than the store hashes in memory first
   let server = await serve();
   assert.equal((await request(server.port, { method: 'POST', path: '/api/scenes', body: kept })).status, 201);
 

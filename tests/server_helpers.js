@@ -2,13 +2,14 @@
 // an ephemeral 127.0.0.1 port, and a raw HTTP client (http.request sends a path exactly
 // as written, which the traversal tests need).
 import http from 'node:http';
+import { spawn } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { readFileSync, rmSync } from 'node:fs';
 import path from 'node:path';
 import { encodeDP } from '../web/render/dp_encoder.js';
 import { createAppServer } from '../server/app_server.js';
 import { LocalSceneStore } from '../server/local_scene_store.js';
-import { run, tempDir, models } from './cli_helpers.js';
+import { cli, run, tempDir, models } from './cli_helpers.js';
 
 export const sha256 = (bytes) => createHash('sha256').update(bytes).digest('hex');
 
@@ -47,19 +48,74 @@ export function spotScene() {
   }
 }
 
-/** A server on its own store; `close()` stops it and removes the store. */
-export async function startServer(options = {}) {
+/**
+ * A server on its own store; `close()` stops it and removes the store. `memoryBytes` goes
+ * to the store (0: every upload streams to a .part file), the rest to createAppServer.
+ */
+export async function startServer({ memoryBytes, ...options } = {}) {
   const parent = tempDir();
   const dir = path.join(parent, 'store');
-  const store = await LocalSceneStore.open(dir);
+  const store = await LocalSceneStore.open(dir, { memoryBytes });
   const server = createAppServer({ store, ...options });
   await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
   const { port } = server.address();
   const close = async () => {
+    server.closeAllConnections();
     await new Promise((resolve) => server.close(resolve));
+    store.close();
     rmSync(parent, { recursive: true, force: true });
   };
   return { server, store, dir, port, close };
+}
+
+const servers = new Set();
+/** Stops every `diffpoints serve` that spawnServe started and that still runs. */
+export function killServers() {
+  for (const child of servers) child.kill('SIGKILL');
+}
+
+/**
+ * `diffpoints serve` as a child process on an ephemeral port; resolves { child, port }
+ * once it listens, rejects with its stderr if it exits first.
+ */
+export function spawnServe(args, env = process.env) {
+  const child = spawn(process.execPath, [cli, 'serve', '--port', '0', ...args], { stdio: ['ignore', 'pipe', 'pipe'], env });
+  servers.add(child);
+  let out = '';
+  let err = '';
+  child.stderr.on('data', (d) => (err += d));
+  child.once('exit', () => servers.delete(child));
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`the server did not start: ${out}${err}`)), 20000);
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = /serving http:\/\/127\.0\.0\.1:(\d+)\//.exec(out);
+      if (m) {
+        clearTimeout(timer);
+        resolve({ child, port: Number(m[1]), stderr: () => err });
+      }
+    });
+    child.once('exit', (code) => {
+      clearTimeout(timer);
+      reject(Object.assign(new Error(`the server exited (${code}): ${out}${err}`), { code, stderr: err }));
+    });
+  });
+}
+
+/** Kills a child with SIGKILL; resolves once it is gone. */
+export const killed = (child) => new Promise((resolve) => {
+  if (child.exitCode !== null || child.signalCode !== null) return resolve();
+  child.once('exit', resolve);
+  child.kill('SIGKILL');
+});
+
+/** Polls `predicate` every 20 ms until it holds, or throws after `ms`. */
+export async function until(what, predicate, ms = 10000) {
+  for (const deadline = Date.now() + ms; Date.now() < deadline;) {
+    if (await predicate()) return;
+    await new Promise((resolve) => setTimeout(resolve, 20));
+  }
+  throw new Error(`timed out waiting for ${what}`);
 }
 
 /**

@@ -11,7 +11,7 @@ let srv, spot, id;
 
 before(async () => {
   spot = spotScene();
-  srv = await startServer({ maxUploadBytes: LIMIT });
+  srv = await startServer({ maxUploadBytes: LIMIT, memoryBytes: 0 }); // every upload through a .part file
 });
 
 after(() => srv?.close());
