@@ -96,6 +96,7 @@ class Spool {
 
   /** Links the bytes, synced, to `file`: true if created, false if it existed, undefined if the disk is full. */
   async commit(file) {
+    if (this.full) return undefined;
     let created;
     await this.guard(async () => {
       await this.spill();
