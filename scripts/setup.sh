@@ -9,7 +9,7 @@ mkdir -p "$BUILD"
 log() { printf '\033[1m[setup]\033[0m %s\n' "$*"; }
 
 APT_PACKAGES=(cmake ninja-build g++ googletest libgtest-dev libeigen3-dev libnanoflann-dev
-  libfast-float-dev nlohmann-json3-dev emscripten dpkg-dev chromium nodejs npm)
+  libfast-float-dev nlohmann-json3-dev emscripten dpkg-dev chromium nodejs npm python3-venv)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -58,5 +58,11 @@ cmake --build "$BUILD/wasm"
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   log "npm ci"
   npm ci --no-audit --no-fund
+fi
+# moto's S3-compatible server, which the S3 store's tests run against (tests/server_moto.js).
+if ! "$BUILD/venv/bin/python" -c 'import moto.server' 2>/dev/null; then
+  log "pip install moto[server] into build/venv"
+  python3 -m venv "$BUILD/venv"
+  "$BUILD/venv/bin/pip" install -q 'moto[server]>=5.1,<6'
 fi
 log "ready"

@@ -1,106 +1,85 @@
-// The S3 scene store through the AWS SDK against a fake S3 in this process (path-style
-// PUT with If-None-Match and Content-MD5, HEAD, GET with Range): enough of the protocol
-// to show the store and the routes on top of it behave as on the local directory.
+// The S3 scene store through the AWS SDK against a real S3-compatible server, moto on
+// 127.0.0.1 (server_moto.js): objects under the prefix, conditional writes arbitrating
+// duplicates, ranges and caching headers on top of ranged GETs, refusals that never reach
+// the bucket, and 50 concurrent uploads.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { createHash } from 'node:crypto';
-import http from 'node:http';
+import { PutObjectCommand } from '@aws-sdk/client-s3';
 import { createAppServer } from '../server/app_server.js';
 import { openSceneStore } from '../server/scene_store.js';
 import { request, json, sha256, syntheticScene } from './server_helpers.js';
+import { assertConcurrentUploads, assertIfRange, assertNotModified, assertOtherRanges, assertRanges } from './server_checks.js';
+import { startMoto } from './server_moto.js';
 
-const objects = new Map(); // `bucket/key` → Buffer
-const puts = [];
-let fake, srv, port;
-
-function xmlError(res, code, status) {
-  res.writeHead(status, { 'Content-Type': 'application/xml' });
-  res.end(`<?xml version="1.0" encoding="UTF-8"?><Error><Code>${code}</Code><Message>${code}</Message></Error>`);
-}
-
-async function fakeS3(req, res) {
-  const key = decodeURIComponent(new URL(req.url, 'http://x').pathname.slice(1));
-  const parts = [];
-  for await (const c of req) parts.push(c);
-  const body = Buffer.concat(parts);
-  const object = objects.get(key);
-  if (req.method === 'PUT') {
-    puts.push({ key, headers: req.headers });
-    if (req.headers['content-md5'] !== createHash('md5').update(body).digest('base64')) return xmlError(res, 'BadDigest', 400);
-    if (req.headers['if-none-match'] === '*' && object) return xmlError(res, 'PreconditionFailed', 412);
-    objects.set(key, body);
-    return res.writeHead(200, { ETag: '"x"' }).end();
-  }
-  if (!object) return req.method === 'HEAD' ? res.writeHead(404).end() : xmlError(res, 'NoSuchKey', 404);
-  const m = /^bytes=(\d+)-(\d+)$/.exec(req.headers.range ?? '');
-  if (req.method === 'HEAD') return res.writeHead(200, { 'Content-Length': object.length }).end();
-  if (!m) return res.writeHead(200, { 'Content-Length': object.length }).end(object);
-  const [start, end] = [Number(m[1]), Math.min(Number(m[2]), object.length - 1)];
-  res.writeHead(206, { 'Content-Range': `bytes ${start}-${end}/${object.length}`, 'Content-Length': end - start + 1 });
-  res.end(object.subarray(start, end + 1));
-}
+const BUCKET = 'dp-scenes';
+const PREFIX = 'shared/v1/';
+let moto, srv, port;
 
 before(async () => {
-  fake = http.createServer((req, res) => fakeS3(req, res).catch(() => res.destroy()));
-  await new Promise((resolve) => fake.listen(0, '127.0.0.1', resolve));
-  const store = await openSceneStore('s3://dp-scenes/shared/v1', {
-    env: {
-      AWS_ENDPOINT_URL_S3: `http://127.0.0.1:${fake.address().port}`,
-      AWS_REGION: 'us-east-1',
-      AWS_ACCESS_KEY_ID: 'test',
-      AWS_SECRET_ACCESS_KEY: 'test',
-    },
-  });
-  srv = createAppServer({ store, maxUploadBytes: 100_000 });
+  moto = await startMoto();
+  await moto.createBucket(BUCKET);
+  const store = await openSceneStore(`s3://${BUCKET}/shared/v1`, { env: moto.env });
+  srv = createAppServer({ store, maxUploadBytes: 200_000 });
   await new Promise((resolve) => srv.listen(0, '127.0.0.1', resolve));
   port = srv.address().port;
 });
 
 after(() => {
   srv?.close();
-  fake?.close();
+  moto?.close();
 });
 
-test('uploads land as one object each, under the prefix, and read back with ranges', async () => {
-  const scene = syntheticScene(11);
-  const id = sha256(scene);
+const scene = syntheticScene(11);
+const id = sha256(scene);
+const get = (headers = {}, method = 'GET') => request(port, { method, path: `/scenes/${id}.dp`, headers });
+
+test('an upload lands as one object under the prefix; the same bytes again answer 200', async () => {
   const first = await request(port, { method: 'POST', path: '/api/scenes', body: scene });
   assert.equal(first.status, 201);
   assert.deepEqual(json(first), { id, url: `/?scene=${id}`, scene: `/scenes/${id}.dp` });
-  assert.deepEqual([...objects.keys()], [`dp-scenes/shared/v1/${id}.dp`]);
-  assert.ok(objects.get(`dp-scenes/shared/v1/${id}.dp`).equals(scene));
-  assert.equal(puts[0].headers['if-none-match'], '*');
-
+  assert.deepEqual(await moto.keys(BUCKET), [`${PREFIX}${id}.dp`]);
   const again = await request(port, { method: 'POST', path: '/api/scenes', body: scene });
   assert.equal(again.status, 200);
   assert.equal(json(again).id, id);
-  assert.equal(objects.size, 1);
+  assert.deepEqual(await moto.keys(BUCKET), [`${PREFIX}${id}.dp`]);
 
-  const whole = await request(port, { path: `/scenes/${id}.dp` });
+  const whole = await get();
   assert.equal(whole.status, 200);
   assert.ok(whole.body.equals(scene));
   assert.equal(whole.headers.etag, `"${id}"`);
-  const tail = await request(port, { path: `/scenes/${id}.dp`, headers: { Range: 'bytes=-50' } });
-  assert.equal(tail.status, 206);
-  assert.equal(tail.headers['content-range'], `bytes ${scene.length - 50}-${scene.length - 1}/${scene.length}`);
-  assert.ok(tail.body.equals(scene.subarray(scene.length - 50)));
-  const past = await request(port, { path: `/scenes/${id}.dp`, headers: { Range: `bytes=${scene.length}-` } });
-  assert.equal(past.status, 416);
-  const cached = await request(port, { path: `/scenes/${id}.dp`, headers: { 'If-None-Match': `"${id}"` } });
-  assert.equal(cached.status, 304);
   assert.equal((await request(port, { path: `/scenes/${'f'.repeat(64)}.dp` })).status, 404);
 });
 
+test('an object some other server wrote first makes the upload a 200 (If-None-Match: *)', async () => {
+  const other = syntheticScene(14);
+  await moto.s3.send(new PutObjectCommand({ Bucket: BUCKET, Key: `${PREFIX}${sha256(other)}.dp`, Body: other }));
+  const r = await request(port, { method: 'POST', path: '/api/scenes', body: other });
+  assert.equal(r.status, 200);
+  assert.equal(json(r).id, sha256(other));
+});
+
+test('byte ranges from the bucket', () => assertRanges(get, scene));
+test('unsatisfiable, malformed and multiple ranges from the bucket', () => assertOtherRanges(get, scene));
+test('If-Range from the bucket', () => assertIfRange(get, scene));
+test('If-None-Match from the bucket', () => assertNotModified(get, scene));
+
 test('invalid and oversized uploads never reach the bucket', async () => {
-  const before = puts.length;
+  const before = await moto.keys(BUCKET);
   const corrupted = syntheticScene(12);
   corrupted[200] ^= 1;
   const bad = await request(port, { method: 'POST', path: '/api/scenes', body: corrupted });
   assert.equal(bad.status, 400);
   assert.match(json(bad).error, /checksum mismatch/);
-  const big = syntheticScene(13, 3000);
+  const big = syntheticScene(13, 4000);
+  assert.equal((await request(port, { method: 'POST', path: '/api/scenes', body: big })).status, 413);
   assert.equal((await request(port, { method: 'POST', path: '/api/scenes', body: [big.subarray(0, 1000), big.subarray(1000)] })).status, 413);
-  assert.equal(puts.length, before);
+  assert.deepEqual(await moto.keys(BUCKET), before);
+});
+
+test('50 concurrent uploads: one object each, exactly one 201 among the identical ones', async () => {
+  const before = await moto.keys(BUCKET);
+  const ids = await assertConcurrentUploads([port]);
+  assert.deepEqual(await moto.keys(BUCKET), [...before, ...ids.map((i) => `${PREFIX}${i}.dp`)].sort());
 });
 
 test('a malformed s3:// store is refused', async () => {

@@ -5,6 +5,7 @@ import assert from 'node:assert/strict';
 import { readdirSync } from 'node:fs';
 import http from 'node:http';
 import { startServer, request, json, sha256, spotScene, syntheticScene } from './server_helpers.js';
+import { assertIfRange, assertNotModified, assertOtherRanges, assertRanges } from './server_checks.js';
 
 const LIMIT = 200_000;
 let srv, spot, id;
@@ -56,60 +57,13 @@ test('GET streams the scene with its immutable caching headers; HEAD gives the h
   assert.equal(head.body.length, 0);
 });
 
-test('single byte ranges: first bytes, open-ended, suffix, clamped end', async () => {
-  const n = spot.length;
-  const cases = [
-    ['bytes=0-63', 0, 63],
-    ['bytes=1000-', 1000, n - 1],
-    ['bytes=-100', n - 100, n - 1],
-    [`bytes=${n - 10}-${n + 500}`, n - 10, n - 1],
-    [`bytes=-${n + 7}`, 0, n - 1],
-  ];
-  for (const [range, start, end] of cases) {
-    const r = await get({ Range: range });
-    assert.equal(r.status, 206, range);
-    assert.equal(r.headers['content-range'], `bytes ${start}-${end}/${n}`, range);
-    assert.equal(r.headers['content-length'], String(end - start + 1), range);
-    assert.deepEqual(r.body, spot.subarray(start, end + 1), range);
-  }
-  const head = await get({ Range: 'bytes=0-9' }, 'HEAD');
-  assert.equal(head.status, 206);
-  assert.equal(head.body.length, 0);
-});
+test('single byte ranges: first bytes, open-ended, suffix, clamped end', () => assertRanges(get, spot));
 
-test('unsatisfiable ranges answer 416 with the size; malformed or multiple ranges the whole file', async () => {
-  for (const range of [`bytes=${spot.length}-`, `bytes=${spot.length + 5}-${spot.length + 9}`, 'bytes=-0']) {
-    const r = await get({ Range: range });
-    assert.equal(r.status, 416, range);
-    assert.equal(r.headers['content-range'], `bytes */${spot.length}`, range);
-  }
-  for (const range of ['bytes=0-9,20-29', 'bytes=9-0', 'items=0-9', 'bytes=x-y', 'bytes=-']) {
-    const r = await get({ Range: range });
-    assert.equal(r.status, 200, range);
-    assert.deepEqual(r.body, spot, range);
-  }
-});
+test('unsatisfiable ranges answer 416 with the size; malformed or multiple ranges the whole file', () => assertOtherRanges(get, spot));
 
-test('If-Range: the ETag keeps the range, anything else gets the whole file', async () => {
-  const kept = await get({ Range: 'bytes=0-9', 'If-Range': `"${id}"` });
-  assert.equal(kept.status, 206);
-  assert.equal(kept.body.length, 10);
-  const dropped = await get({ Range: 'bytes=0-9', 'If-Range': '"something-else"' });
-  assert.equal(dropped.status, 200);
-  assert.deepEqual(dropped.body, spot);
-});
+test('If-Range: the ETag keeps the range, anything else gets the whole file', () => assertIfRange(get, spot));
 
-test('If-None-Match with the ETag answers 304 without a body', async () => {
-  for (const tag of [`"${id}"`, `W/"${id}"`, `"other", "${id}"`, '*']) {
-    const r = await get({ 'If-None-Match': tag });
-    assert.equal(r.status, 304, tag);
-    assert.equal(r.body.length, 0, tag);
-    assert.equal(r.headers.etag, `"${id}"`, tag);
-    assert.equal(r.headers['cache-control'], 'public, max-age=31536000, immutable', tag);
-  }
-  const miss = await get({ 'If-None-Match': '"other"' });
-  assert.equal(miss.status, 200);
-});
+test('If-None-Match with the ETag answers 304 without a body', () => assertNotModified(get, spot));
 
 test('an unknown id is 404; other methods are 405', async () => {
   const unknown = await request(srv.port, { path: `/scenes/${'0'.repeat(64)}.dp` });
