@@ -96,15 +96,18 @@ export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPL
     });
   }
 
-  const server = http.createServer(handle);
+  // Timeouts are checked every 5 s rather than node's 30, so slow headers get their 408
+  // close to headersTimeout.
+  const server = http.createServer({ connectionsCheckingInterval: 5_000 }, handle);
   // node's own limit on a whole request, a backstop behind the upload's (which answers
   // first, and says why).
   server.requestTimeout = o.uploadTimeoutMs + 10_000;
   server.headersTimeout = Math.min(server.headersTimeout, server.requestTimeout);
-  // Expect: 100-continue: a client declaring an oversized upload hears 413 before it
-  // sends a byte (node would otherwise say 100 Continue first).
+  // Expect: 100-continue: a client declaring an oversized upload, or one the budget has no
+  // room for, hears 413 or 503 before it sends a byte (node would say 100 Continue first).
   server.on('checkContinue', (req, res) => {
-    if (!(Number(req.headers['content-length']) > maxUploadBytes)) res.writeContinue();
+    const declared = Number(req.headers['content-length']);
+    if (!(declared > maxUploadBytes) && uploads.budget.fits(declared || 0)) res.writeContinue();
     handle(req, res);
   });
   return server;

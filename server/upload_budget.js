@@ -8,9 +8,13 @@ export class UploadBudget {
     this.used = 0;
   }
 
+  fits(n) {
+    return this.used + n <= this.bytes;
+  }
+
   /** Takes `n` bytes if they fit; false (taking nothing) if they do not. */
   take(n) {
-    if (this.used + n > this.bytes) return false;
+    if (!this.fits(n)) return false;
     this.used += n;
     return true;
   }

@@ -172,7 +172,7 @@ function stalledUpload(port, body, sent) {
 test('defect 6: stalled uploads hold at most the budget, are cut by the pace limits, and let go when they end', async () => {
   const scene = syntheticScene(61); // 19 kB
   const big = syntheticScene(60, 4000); // 257 kB
-  const paced = await startServer({ maxUploadBytes: 300_000, uploadBudgetBytes: 2 * big.length + 1000, minUploadBytesPerSecond: 10_000, uploadRateWindowMs: 2000 });
+  const paced = await startServer({ maxUploadBytes: 300_000, uploadBudgetBytes: 2 * big.length + 1000, minUploadBytesPerSecond: 10_000, uploadRateWindowMs: 3000 });
   try {
     const stalled = [stalledUpload(paced.port, big, 1000), stalledUpload(paced.port, big, 1000)];
     await until('the budget taken', async () => (await request(paced.port, { method: 'POST', path: '/api/scenes', body: scene })).status === 503);
@@ -182,7 +182,9 @@ test('defect 6: stalled uploads hold at most the budget, are cut by the pace lim
     assert.match(json(busy).error, /busy/);
     // Without a length the budget is taken as the bytes arrive: refused at the first.
     assert.equal((await request(paced.port, { method: 'POST', path: '/api/scenes', body: [scene] })).status, 503);
-    // Below 10 kB/s over 2 s: 408, which the stalled clients do receive.
+    // Waiting for 100 Continue: refused before it sends a byte.
+    assert.equal((await request(paced.port, { method: 'POST', path: '/api/scenes', body: scene, headers: { Expect: '100-continue' } })).status, 503);
+    // Below 10 kB/s over 3 s: 408, which the stalled clients do receive.
     for (const { answer } of stalled) {
       const r = await answer;
       assert.equal(r.status, 408);
