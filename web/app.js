@@ -13,6 +13,7 @@ import { createPanel } from './app/panel.js';
 import { uploadScene, shareLink } from './app/share.js';
 import { decodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
+import { initLayout } from './app/layout.js';
 import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,
@@ -347,6 +348,7 @@ async function share() {
 }
 
 $('file-input').accept = ACCEPT;
+initLayout({ header: document.querySelector('header'), menuButton: $('menu-button'), actions: $('actions'), main: $('drop-zone'), sheet: $('panel-container') });
 $('file-input').onchange = (e) => {
   const files = e.target.files;
   if (files && files.length) openFiles(files).finally(() => { e.target.value = ''; });

@@ -34,6 +34,19 @@ export { MAX_LIGHTS };
 
 const isDPMode = (m) => DP_MODES.includes(m) || DEBUG_MODES.includes(m);
 
+// The canvases follow the device pixel ratio up to 2, and to at most ~2.1 Mpx in all
+// (1920×1080): a phone at DPR 3 or a large high-DPI screen would otherwise ask 4–9× the
+// fragments of its CSS size, which software GL (SwiftShader) and phone GPUs cannot keep
+// interactive.
+export const MAX_PIXEL_RATIO = 2;
+export const MAX_CANVAS_PIXELS = 1920 * 1080;
+
+/** The pixel ratio for panes of w×h CSS pixels (n of them) at device ratio dpr. */
+export function canvasPixelRatio(dpr, w, h, n = 1) {
+  const budget = Math.sqrt(MAX_CANVAS_PIXELS / Math.max(1, n * w * h));
+  return Math.max(Math.min(1, dpr || 1), Math.min(dpr || 1, MAX_PIXEL_RATIO, budget));
+}
+
 
 function recolor(dps, material) {
   if (!material?.override) return dps;
@@ -196,10 +209,14 @@ export class Viewer {
     if (!this.ok) return;
     const rect = this.container.getBoundingClientRect();
     const n = this.split ? 2 : 1;
-    const w = Math.floor(rect.width / n), h = Math.floor(rect.height);
+    // side by side, or stacked where app.css stacks them (a phone held upright)
+    const stacked = getComputedStyle(this.container).flexDirection === 'column';
+    const w = stacked ? rect.width : rect.width / n, h = stacked ? rect.height / n : rect.height;
+    const ratio = canvasPixelRatio(devicePixelRatio, w, h, n);
+    this.pixelRatio = ratio;
     let changed = false;
-    for (const p of this._visiblePanes()) changed = p.setSize(w, h) || changed;
-    this.camera.aspect = Math.max(1, w) / Math.max(1, h);
+    for (const p of this._visiblePanes()) changed = p.setSize(Math.floor(w) * ratio, Math.floor(h) * ratio) || changed;
+    this.camera.aspect = Math.max(1, Math.floor(w)) / Math.max(1, Math.floor(h));
     this.camera.updateProjectionMatrix();
     if (changed) this.requestDraw();
   }
