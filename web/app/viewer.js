@@ -38,6 +38,9 @@ const isDPMode = (m) => DP_MODES.includes(m) || DEBUG_MODES.includes(m);
 // (1920×1080): a phone at DPR 3 or a large high-DPI screen would otherwise ask 4–9× the
 // fragments of its CSS size, which software GL (SwiftShader) and phone GPUs cannot keep
 // interactive.
+// a tap: shorter and smaller than this; a double tap: two taps this close in time
+const DOUBLE_TAP = { ms: 350, px: 12 };
+
 export const MAX_PIXEL_RATIO = 2;
 export const MAX_CANVAS_PIXELS = 1920 * 1080;
 
@@ -170,6 +173,7 @@ export class Viewer {
     this.normalMaps = createNormalMapTexture(this.panes[0].renderer);
     this.shaders = loadDPShaders().catch((e) => { this.fail(`the shaders failed to load: ${e.message}`); });
     this._makeControls();
+    this._listenForDoubleTap();
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
@@ -195,6 +199,32 @@ export class Viewer {
     this.controls.zoomSpeed = 1.2;
     this.controls.addEventListener('change', () => this.requestDraw());
     this.controls.addEventListener('end', () => this.hooks.onCameraEnd?.());
+  }
+
+  // A double tap (two short touches close in time and place; touch sends no dblclick) or
+  // a double click re-frames the model.
+  _listenForDoubleTap() {
+    const el = this.container;
+    let down = null, lastTap = null;
+    el.addEventListener('pointerdown', (e) => {
+      if (!e.isPrimary) {
+        // a second finger: a pinch or a pan, not a tap
+        if (down) down.multi = true;
+        lastTap = null;
+      } else down = e.pointerType === 'touch' ? { x: e.clientX, y: e.clientY, t: e.timeStamp, id: e.pointerId, multi: false } : null;
+    });
+    el.addEventListener('pointerup', (e) => {
+      const d = down;
+      if (!d || e.pointerId !== d.id) return;
+      down = null;
+      const tap = !d.multi && e.timeStamp - d.t < DOUBLE_TAP.ms && Math.hypot(e.clientX - d.x, e.clientY - d.y) < DOUBLE_TAP.px;
+      if (!tap) { lastTap = null; return; }
+      if (lastTap && e.timeStamp - lastTap.t < DOUBLE_TAP.ms && Math.hypot(e.clientX - lastTap.x, e.clientY - lastTap.y) < 2 * DOUBLE_TAP.px) {
+        lastTap = null;
+        this.frameScene();
+      } else lastTap = { x: e.clientX, y: e.clientY, t: e.timeStamp };
+    });
+    el.addEventListener('dblclick', () => this.frameScene());
   }
 
   _pane(name) {
@@ -330,20 +360,40 @@ export class Viewer {
     this.requestDraw();
   }
 
+  /** Camera distance, in bounding-sphere radii, at which the sphere fits the pane's height and width. */
+  _fitDistance() {
+    const half = (DEFAULT_FOV / 2) * Math.PI / 180;
+    const hHalf = Math.atan(Math.tan(half) * Math.min(1, this.camera.aspect));
+    return 1 / Math.sin(Math.min(half, hHalf));
+  }
+
   /** The default view of render_page.js (view.js): az 30, el 20, the bounding sphere fitting the pane. */
   resetCamera(view = null) {
     const sc = this.scene;
     const min = sc ? sc.header.bboxMin : [-1, -1, -1], max = sc ? sc.header.bboxMax : [1, 1, 1];
-    if (!view) {
-      // fit the bounding sphere in the width too where the pane is narrower than tall
-      const half = (DEFAULT_FOV / 2) * Math.PI / 180;
-      const hHalf = Math.atan(Math.tan(half) * Math.min(1, this.camera.aspect));
-      view = { ...DEFAULT_VIEW, dist: 1 / Math.sin(Math.min(half, hHalf)) };
-    }
+    view ??= { ...DEFAULT_VIEW, dist: this._fitDistance() };
     const cam = makeCamera(min, max, view, this.camera.aspect, this.up);
     this.camera.position.copy(cam.position);
     this.controls.target.fromArray(cam.userData.center);
     this.camera.lookAt(this.controls.target);
+    this.controls.update();
+    this.requestDraw();
+  }
+
+  /**
+   * Re-frames the model (a double tap or double click): the orbit target back at the
+   * centre of its bounding sphere and the sphere fitting the pane, seen from where the
+   * camera looks now.
+   */
+  frameScene() {
+    const sc = this.scene;
+    const center = new THREE.Vector3(...(sc ? sc.center : [0, 0, 0]));
+    const dir = this.camera.position.clone().sub(this.controls.target);
+    if (dir.lengthSq() === 0) dir.set(0, 0, 1);
+    dir.setLength(this._fitDistance() * (sc ? sc.radius : 1));
+    this.controls.target.copy(center);
+    this.camera.position.copy(center).add(dir);
+    this.camera.lookAt(center);
     this.controls.update();
     this.requestDraw();
   }
