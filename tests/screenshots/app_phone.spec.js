@@ -1,0 +1,45 @@
+// Screenshot tests of the app on a phone (Playwright, `npx playwright test app_phone`): the
+// page served by the app server at 390×844 CSS pixels, device scale 2, touch, with the
+// default teapot — as it opens, with the actions menu open, and with the panel's bottom
+// sheet open — compared pixel for pixel with the baselines in __snapshots__ (refresh:
+// `npx playwright test app_phone --update-snapshots`). The statistics are masked: they
+// carry the measured frame time.
+import { test as base, expect } from '@playwright/test';
+import { createAppServer } from '../../server/app_server.js';
+
+const test = base.extend({
+  appServer: [async ({}, use) => {
+    const server = createAppServer();
+    await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+    await use(`http://127.0.0.1:${server.address().port}/`);
+    server.closeAllConnections();
+    await new Promise((resolve) => server.close(resolve));
+  }, { scope: 'worker' }],
+  app: async ({ page, appServer }, use) => {
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    await page.goto(appServer);
+    await page.waitForFunction(() => window.diffpoints?.stats?.loads >= 1 && window.diffpoints.stats.idle, null, { timeout: 60_000, polling: 100 });
+    await use(page);
+    expect(errors).toEqual([]);
+  },
+});
+
+test.use({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true });
+
+const shot = (page, name) => expect(page).toHaveScreenshot(name, { mask: [page.locator('#stats')] });
+
+test('phone: the teapot as the page opens', async ({ app }) => {
+  await shot(app, 'phone-390x844.png');
+});
+
+test('phone: the actions menu open', async ({ app }) => {
+  await app.click('#menu-button');
+  await shot(app, 'phone-390x844-menu.png');
+});
+
+test('phone: the panel open as a bottom sheet', async ({ app }) => {
+  await app.click('#panel > .lil-title');
+  await app.waitForFunction(() => window.diffpoints.stats.idle, null, { timeout: 60_000, polling: 100 });
+  await shot(app, 'phone-390x844-panel.png');
+});
