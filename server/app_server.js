@@ -2,6 +2,7 @@
 // the front-end libraries from node_modules) and, given a scene store, shared scenes:
 //   POST /api/scenes          upload a .dp file → { id, url, scene }
 //   GET|HEAD /scenes/<id>.dp  a stored scene
+//   and the share routes of server/share_routes.js (thumbnails, the page of a shared link)
 import http from 'node:http';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -10,6 +11,7 @@ import { sendJson, sendText } from './respond.js';
 import { downloadScene } from './scene_download.js';
 import { DEFAULT_MAX_UPLOAD_BYTES, uploadScene } from './scene_upload.js';
 import { serveStatic } from './static_files.js';
+import { routeShare } from './share_routes.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 
@@ -39,6 +41,7 @@ export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPL
     // Origin-form only (RFC 9112 §3.2.1): an absolute URL or `*` names nothing here.
     if (!req.url.startsWith('/')) return sendText(res, 400, 'bad request target\n');
     const pathname = req.url.split('?', 1)[0];
+    if (await routeShare(req, res, store, pathname, req.url.slice(pathname.length))) return;
     const read = req.method === 'GET' || req.method === 'HEAD';
     if (pathname === '/api/scenes') {
       if (req.method !== 'POST') return sendJson(res, 405, { error: 'use POST' }, { Allow: 'POST' });

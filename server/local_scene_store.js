@@ -1,6 +1,7 @@
 // The scene store as a local directory:
 //
 //   DIR/<id>.dp          complete scenes, content-addressed (id = SHA-256 of the bytes)
+//   DIR/<id>.png         their thumbnails, where a sharer sent one
 //   DIR/.incoming/*.part uploads in progress
 //   DIR/.gitignore       `*`, so a store inside a checkout never shows up in git
 //
@@ -11,7 +12,7 @@
 // are removed when the store is next opened.
 import { createHash, randomUUID } from 'node:crypto';
 import { createReadStream } from 'node:fs';
-import { link, mkdir, open, readdir, rm, stat, unlink, writeFile } from 'node:fs/promises';
+import { link, mkdir, open, readFile, readdir, rm, stat, unlink, writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { isSceneId } from './scene_store.js';
 
@@ -95,5 +96,30 @@ export class LocalSceneStore {
 
   async open(id, { start, end }) {
     return createReadStream(this.fileOf(id), { start, end });
+  }
+
+  // A scene's thumbnail, DIR/<id>.png (server/scene_thumbnail.js): written once, the same
+  // way as a scene (.incoming, fsync, link, which refuses to replace).
+  async putThumbnail(id, bytes) {
+    const file = this.fileOf(id).replace(/\.dp$/, '.png');
+    const temp = path.join(this.dir, INCOMING, `${randomUUID()}.part`);
+    try {
+      await writeFile(temp, bytes, { flag: 'wx', flush: true });
+      const created = await link(temp, file).then(() => true, (e) => {
+        if (e.code !== 'EEXIST') throw e;
+        return false;
+      });
+      await fsyncDir(this.dir);
+      return { created };
+    } finally {
+      await unlink(temp).catch(() => {});
+    }
+  }
+
+  async getThumbnail(id) {
+    return readFile(this.fileOf(id).replace(/\.dp$/, '.png')).catch((e) => {
+      if (e.code === 'ENOENT') return null;
+      throw e;
+    });
   }
 }

@@ -1,7 +1,8 @@
 // The scene store in an S3-compatible object store (AWS S3, MinIO, Ceph, R2, …): the way
 // past one machine, since every server process then sees the same scenes. One object a
-// scene, `<prefix><id>.dp`; objects are written once with If-None-Match: *, so S3 itself
-// arbitrates between identical uploads racing on different servers.
+// scene, `<prefix><id>.dp` (and its thumbnail, `<prefix><id>.png`); objects are written
+// once with If-None-Match: *, so S3 itself arbitrates between identical uploads racing on
+// different servers.
 //
 // put() holds the upload in memory (at most the server's --max-upload-mb) because the key
 // is the hash of the whole file and S3 wants the key before the first byte.
@@ -92,5 +93,34 @@ export class S3SceneStore {
   async open(id, { start, end }) {
     const got = await this.client.send(new GetObjectCommand({ Bucket: this.bucket, Key: this.keyOf(id), Range: `bytes=${start}-${end}` }));
     return got.Body;
+  }
+
+  // A scene's thumbnail, `<prefix><id>.png` (server/scene_thumbnail.js), written once.
+  async putThumbnail(id, bytes) {
+    try {
+      await this.client.send(new PutObjectCommand({
+        Bucket: this.bucket,
+        Key: this.keyOf(id).replace(/\.dp$/, '.png'),
+        Body: bytes,
+        ContentLength: bytes.length,
+        ContentMD5: createHash('md5').update(bytes).digest('base64'),
+        ContentType: 'image/png',
+        IfNoneMatch: '*',
+      }));
+      return { created: true };
+    } catch (e) {
+      if (status(e) === 412 || status(e) === 409) return { created: false }; // there, or being written
+      throw e;
+    }
+  }
+
+  async getThumbnail(id) {
+    try {
+      const got = await this.client.send(new GetObjectCommand({ Bucket: this.bucket, Key: this.keyOf(id).replace(/\.dp$/, '.png') }));
+      return Buffer.from(await got.Body.transformToByteArray());
+    } catch (e) {
+      if (status(e) === 404) return null;
+      throw e;
+    }
   }
 }
