@@ -10,8 +10,9 @@ import { Viewer, ALL_MODES, BASELINES, MODE_LABELS } from './app/viewer.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
 import { readInput, ACCEPT, parseReference } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
-import { uploadScene, shareLink } from './app/share.js';
-import { decodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
+import { uploadScene, uploadThumbnail, shareLink } from './app/share.js';
+import { decodeHash, encodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
+import { snapshotPNG, thumbnailPNG } from './app/snapshot.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
 import { initLayout } from './app/layout.js';
 import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
@@ -29,7 +30,7 @@ const DEFAULT_SCENE = {
 const hook = {
   loads: 0, streamDraws: 0, firstFrame: null, streaming: false, bytes: 0, totalBytes: null, busy: false,
 };
-const current = { name: null, file: null, source: null, reference: null, header: null, report: null };
+const current = { name: null, file: null, source: null, reference: null, header: null, report: null, sharedId: null };
 let generation = 0;
 let buildsInFlight = 0;
 const core = new CoreClient();
@@ -113,6 +114,7 @@ async function loadDP(reader, meta) {
         hook.totalBytes = reader.total ?? null;
         current.file = null;
         current.header = header;
+        current.sharedId = meta.sharedId ?? null;
         const vs = meta.viewState ?? {};
         const parametric = header.source === 'parametric';
         if (vs.material) viewer.setMaterial(vs.material);
@@ -327,6 +329,41 @@ function viewState() {
   };
 }
 
+// The PNG text chunks of a snapshot: what it shows and how to see it again.
+function snapshotText() {
+  const h = current.header;
+  const scene = { name: current.name, id: current.sharedId ?? null, bytes: current.file?.length ?? null };
+  if (h) Object.assign(scene, { dpCount: h.dpCount, sampleCount: h.sampleCount, source: h.source, bboxMin: h.bboxMin, bboxMax: h.bboxMax });
+  const build = h ? { eps: h.eps, delta: h.delta, encoding: h.encodingName, grid: h.source === 'parametric' ? h.grid : undefined, fit: (h.flags & FLAG_SIZED_RECORDS) !== 0 || undefined } : {};
+  if (current.report && panel) Object.assign(build, panel.buildValues());
+  return {
+    Software: `diffpoints (${$('core-version').textContent})`,
+    'diffpoints:scene': JSON.stringify(scene),
+    'diffpoints:view': encodeHash(viewState()),
+    'diffpoints:build': JSON.stringify(build),
+  };
+}
+
+/** opts: { scale, width, overlay (bool), maxTile }: the PNG's bytes and what it is. */
+async function snapshot(opts = {}) {
+  const labels = viewer.stats().split ? [viewer.mode, viewer.baseline].map((m) => MODE_LABELS[m] ?? m) : [MODE_LABELS[viewer.mode] ?? viewer.mode];
+  const caption = current.header ? `${current.name} · ${fmt(current.header.dpCount)} DPs${viewer.stats().split ? '' : ` · ${labels[0]}`}` : '';
+  return snapshotPNG(viewer, { ...opts, overlay: opts.overlay ? { labels, caption } : false, text: snapshotText() });
+}
+
+async function savePNG(opts = panel?.snapshotValues() ?? {}) {
+  $('download-png').disabled = true;
+  try {
+    const png = await snapshot(opts);
+    download(new Blob([png.bytes], { type: 'image/png' }), `${(current.name ?? 'scene').replace(/\.dp$/, '')}-${viewer.mode}${viewer.split ? `-vs-${viewer.baseline}` : ''}.png`);
+    if (png.scale !== 1 || png.tiles > 1 || png.limited) showMessage(`PNG ${png.width}×${png.height}${png.tiles > 1 ? ` in ${png.tiles} tiles` : ''}${png.limited ? ' (limited to 8192 px a side)' : ''}`);
+  } catch (e) {
+    showMessage(`PNG: ${e.message}`, true);
+  } finally {
+    updateButtons();
+  }
+}
+
 async function share() {
   if (!current.file) return;
   $('share').disabled = true;
@@ -334,12 +371,20 @@ async function share() {
   try {
     const uploaded = await uploadScene(current.file);
     const link = shareLink(uploaded, viewState());
+    current.sharedId = uploaded.id;
     hook.lastShare = { ...uploaded, link };
     $('share-url').value = link;
     $('open-share').href = link;
     $('share-box').hidden = false;
     $('share-url').select();
     showMessage(`shared as ${uploaded.id}`);
+    // the picture the link unfurls with; the link works without it
+    try {
+      hook.lastShare.thumbnail = await uploadThumbnail(uploaded.id, await thumbnailPNG(viewer, snapshotText()));
+    } catch (e) {
+      hook.lastShare.thumbnailError = e.message;
+      showMessage(`shared as ${uploaded.id}; its preview picture was not stored: ${e.message}`);
+    }
   } catch (e) {
     showMessage(`share: ${e.message}`, true);
   } finally {
@@ -355,9 +400,7 @@ $('file-input').onchange = (e) => {
 };
 $('cancel').onclick = cancelBusy;
 $('download-dp').onclick = () => current.file && download(new Blob([current.file], { type: 'application/octet-stream' }), current.name ?? 'scene.dp');
-$('download-png').onclick = () => {
-  viewer.snapshotCanvas().toBlob((b) => b && download(b, `${(current.name ?? 'scene').replace(/\.dp$/, '')}-${viewer.mode}${viewer.split ? `-vs-${viewer.baseline}` : ''}.png`), 'image/png');
-};
+$('download-png').onclick = () => savePNG();
 $('share').onclick = share;
 $('copy-share').onclick = () => {
   navigator.clipboard?.writeText($('share-url').value).then(() => showMessage('link copied'), () => $('share-url').select());
@@ -402,6 +445,13 @@ window.diffpoints = {
   },
   viewState,
   snapshot: () => viewer.snapshotCanvas().toDataURL('image/png'),
+  /** A snapshot PNG (snapshot.js) as base64 with its size and tiles. */
+  snapshotPNG: async (opts) => {
+    const png = await snapshot(opts);
+    let bin = '';
+    for (let i = 0; i < png.bytes.length; i += 0x8000) bin += String.fromCharCode(...png.bytes.subarray(i, i + 0x8000));
+    return { ...png, bytes: btoa(bin) };
+  },
   setCamera: (c) => viewer.setCameraState(c),
   openFiles,
 };
@@ -428,6 +478,7 @@ if (!viewer.ok) {
       buildModel(current.source, { keepView: true });
     },
     onViewChange: () => renderStats(),
+    onSnapshot: (opts) => savePNG(opts),
     onError: (m) => showMessage(m, true),
   });
   const vs = hashState.state;

@@ -1,7 +1,7 @@
 // The control panel (lil-gui): build parameters (re-run the build in the worker), the
 // render mode and split screen, the camera's up axis, lights (count, shininess, ambient;
-// each light's type, position or direction, diffuse and specular colour), and a material
-// override.
+// each light's type, position or direction, diffuse and specular colour), a material
+// override, and the snapshot's size and overlay.
 import GUI from 'lil-gui';
 import { ALL_MODES, BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
 
@@ -135,6 +135,16 @@ export function createPanel(container, o) {
     });
   };
 
+  // --- snapshot (app/snapshot.js) ---
+  const fs = gui.addFolder('Snapshot (PNG)');
+  const snap = { size: '1', width: 3840, overlay: false, save: () => o.onSnapshot?.(snapshotValues()) };
+  const snapshotValues = () => (snap.size === 'width' ? { width: snap.width, overlay: snap.overlay } : { scale: Number(snap.size), overlay: snap.overlay });
+  fs.add(snap, 'size', { '1× the view': '1', '2×': '2', '4×': '4', 'a chosen width': 'width' }).name('size');
+  fs.add(snap, 'width', 16, 8192, 1).name('width (px)');
+  fs.add(snap, 'overlay').name('with the overlay');
+  fs.add(snap, 'save').name('save PNG');
+  fs.close();
+
   // --- material ---
   const fm = gui.addFolder('Material (override)');
   const mat = { override: viewer.material.override, diffuse: [...viewer.material.diffuse], specular: [...viewer.material.specular] };
@@ -178,5 +188,7 @@ export function createPanel(container, o) {
       buildNote.hidden = !note;
     },
     buildValues,
+    /** The snapshot folder's choice: { scale | width, overlay }. */
+    snapshotValues,
   };
 }

@@ -1,5 +1,7 @@
-// Share: uploads the current .dp file (POST /api/scenes → 201 {id, url, scene}) and makes
-// the link: the server's URL (/?scene=<id>) with the camera, lights and mode in its hash.
+// Share: uploads the current .dp file (POST /api/scenes → 201 {id, url, scene}) and its
+// thumbnail (PUT /api/scenes/<id>/thumbnail, a 1200×630 PNG the link unfurls with), and
+// makes the link: the server's URL (/?scene=<id>) with the camera, lights and mode in its
+// hash.
 import { encodeHash } from './url_state.js';
 
 export async function uploadScene(bytes, { endpoint = '/api/scenes' } = {}) {
@@ -23,6 +25,19 @@ export async function uploadScene(bytes, { endpoint = '/api/scenes' } = {}) {
     throw new Error('the server answered the upload with something other than JSON');
   }
   if (!json || typeof json.url !== 'string' || !json.id) throw new Error('the server answered the upload without a scene id and URL');
+  return json;
+}
+
+/** Stores the scene's thumbnail (PNG bytes); resolves the server's { id, thumbnail }. */
+export async function uploadThumbnail(id, png, { endpoint = '/api/scenes' } = {}) {
+  let res;
+  try {
+    res = await fetch(`${endpoint}/${encodeURIComponent(id)}/thumbnail`, { method: 'PUT', headers: { 'Content-Type': 'image/png' }, body: png });
+  } catch (e) {
+    throw new Error(`the upload failed: ${e.message || e}`);
+  }
+  const json = await res.json().catch(() => null);
+  if (!res.ok) throw new Error(`the server refused the thumbnail: HTTP ${res.status}${json?.error ? ` (${json.error})` : ''}`);
   return json;
 }
 

@@ -590,16 +590,22 @@ export class Viewer {
     this._draw();
   }
 
+  // near and far planes that hold the bounding sphere
+  _clipPlanes(camera) {
+    const sc = this.scene;
+    if (sc) {
+      const dc = camera.position.distanceTo(new THREE.Vector3(...sc.center));
+      camera.near = Math.max(dc - 1.5 * sc.radius, 1e-3 * dc, 1e-6 * sc.radius);
+      camera.far = dc + 1.5 * sc.radius;
+      camera.updateProjectionMatrix();
+    }
+    camera.updateMatrixWorld();
+  }
+
   _draw() {
     const f = this.frame;
     const sc = this.scene;
-    if (sc) {
-      const dc = this.camera.position.distanceTo(new THREE.Vector3(...sc.center));
-      this.camera.near = Math.max(dc - 1.5 * sc.radius, 1e-3 * dc, 1e-6 * sc.radius);
-      this.camera.far = dc + 1.5 * sc.radius;
-      this.camera.updateProjectionMatrix();
-    }
-    this.camera.updateMatrixWorld();
+    this._clipPlanes(this.camera);
     f.t0 = performance.now();
     const fences = [];
     const drawn = [];
@@ -658,6 +664,70 @@ export class Viewer {
       dps: sc ? sc.loaded : 0, dpCount: sc ? sc.header.dpCount : 0, complete: sc ? sc.complete : false,
       panes: f.last?.drawn ?? [], frameMs: f.ms, draws: f.draws,
     };
+  }
+
+  /**
+   * Renders the view off-screen at any size: each pane of `panes` ('visible' or 'main')
+   * at width×height pixels (the camera's aspect follows), in tiles of at most `maxTile`
+   * pixels a side and never more than the GPU's render-buffer, texture and viewport
+   * limits, each tile a view offset of the full frustum (so the tiles join exactly).
+   * Resolves { canvas (2D, panes side by side), tiles, tile }. The panes' canvases serve
+   * as the tiles' drawing buffers and are given back, redrawn, before anything is shown.
+   */
+  async renderImage({ width, height, panes = 'visible', maxTile = 4096 }) {
+    if (!this.ok) throw new Error(this.error);
+    const list = panes === 'main' ? [this._pane('main')] : this._visiblePanes();
+    const gl = list[0].gl;
+    const limit = Math.min(gl.getParameter(gl.MAX_RENDERBUFFER_SIZE), gl.getParameter(gl.MAX_TEXTURE_SIZE), ...gl.getParameter(gl.MAX_VIEWPORT_DIMS));
+    const tile = Math.max(16, Math.min(maxTile, limit));
+    const tw = Math.min(tile, width), th = Math.min(tile, height);
+    // every tile is tw×th (the last ones reach past the image's edge), so one drawable a pane serves them all
+    const drawables = [];
+    for (const p of list) {
+      const mode = this._paneMode(p);
+      const d = await this._buildDrawable({ ...p, width: tw, height: th, renderer: p.renderer }, mode);
+      if (!d.draw) {
+        for (const x of drawables) x.dispose?.();
+        throw new Error(d.note || `${MODE_LABELS[mode] ?? mode}: nothing to draw yet`);
+      }
+      drawables.push(d);
+    }
+    const out = document.createElement('canvas');
+    out.width = width * list.length;
+    out.height = height;
+    const ctx = out.getContext('2d');
+    const camera = this.camera.clone();
+    camera.aspect = width / height;
+    this._clipPlanes(camera);
+    let tiles = 0;
+    try {
+      list.forEach((p, k) => {
+        const r = p.renderer;
+        r.setSize(tw, th, false);
+        if (p.gl.drawingBufferWidth !== tw || p.gl.drawingBufferHeight !== th) {
+          throw new Error(`the browser gave a ${p.gl.drawingBufferWidth}×${p.gl.drawingBufferHeight} drawing buffer for a ${tw}×${th} tile`);
+        }
+        r.setRenderTarget(null);
+        r.setClearColor(this.background, 1);
+        for (let y = 0; y < height; y += th) {
+          for (let x = 0; x < width; x += tw) {
+            camera.setViewOffset(width, height, x, y, tw, th);
+            drawables[k].draw(r, camera);
+            ctx.drawImage(p.canvas, 0, 0, Math.min(tw, width - x), Math.min(th, height - y), k * width + x, y, Math.min(tw, width - x), Math.min(th, height - y));
+            tiles++;
+          }
+        }
+      });
+    } finally {
+      for (const d of drawables) d.dispose?.();
+      for (const p of list) {
+        p.renderer.setSize(p.width, p.height, false);
+        if (p.drawable?.draw) p.drawable.draw(p.renderer, this.camera);
+        else p.renderer.clear(true, true, false);
+      }
+      this.requestDraw();
+    }
+    return { canvas: out, tiles, tile: [tw, th] };
   }
 
   /** A canvas holding what the visible panes show, side by side. */
