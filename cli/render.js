@@ -1,6 +1,6 @@
 // `diffpoints render <file.dp|scene> -o out.png [--mode M] [--size WxH] [--view az,el,dist]
 //   [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading S] [--tent T] [--no-clip]
-//   [--path P] [--frames N] [--json]`   (docs/RENDERING.md)
+//   [--path P] [--frames N] [--scale N] [--json]`   (docs/RENDERING.md)
 // Draws one frame in headless Chromium (SwiftShader WebGL2 unless a GPU is there) through
 // web/render/render_page.html, served from this checkout by a static server on
 // 127.0.0.1 (ephemeral port), and writes it as a PNG. A scene may be a .dp file or an
@@ -14,7 +14,7 @@ import { parseArgs } from 'node:util';
 import { UsageError, parseNumber } from './args.js';
 
 export const renderUsage =
-  'diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode dp|dp-exact|sp|rp|ep|reference|wireframe|ku|kv|mean|gauss|rho] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--json]';
+  'diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode dp|dp-exact|sp|rp|ep|reference|wireframe|ku|kv|mean|gauss|rho] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--scale N] [--json]';
 
 export const MODES = ['dp', 'dp-exact', 'sp', 'rp', 'ep', 'reference', 'wireframe', 'ku', 'kv', 'mean', 'gauss', 'rho'];
 
@@ -110,11 +110,14 @@ export async function renderInPage(page, params, errors = []) {
   return res;
 }
 
-export async function writePNG(file, width, height, rgba) {
+/** Writes RGBA pixels as a PNG; `text` ({ keyword: string }) adds tEXt chunks. */
+export async function writePNG(file, width, height, rgba, text = null) {
   const { PNG } = await import('pngjs');
   const png = new PNG({ width, height });
   rgba.copy(png.data);
-  await writeFile(file, PNG.sync.write(png));
+  let bytes = PNG.sync.write(png);
+  if (text) bytes = (await import('../web/app/png_chunks.js')).addTextChunks(bytes, text);
+  await writeFile(file, bytes);
 }
 
 export function parseSize(text) {
@@ -178,6 +181,7 @@ export async function renderCommand(argv) {
       shading: { type: 'string' },
       tent: { type: 'string' },
       'no-clip': { type: 'boolean', default: false },
+      scale: { type: 'string', default: '1' },
       json: { type: 'boolean', default: false },
     },
   });
@@ -196,7 +200,11 @@ export async function renderCommand(argv) {
   }
   const input = positionals[0];
   if (!MODES.includes(values.mode)) throw new UsageError(`--mode must be one of ${MODES.join(' ')}, got '${values.mode}'`);
-  const [width, height] = parseSize(values.size);
+  // --scale N: N times the pixels of --size, the same framing (a high-resolution still)
+  const scale = parseNumber('--scale', values.scale, { integer: true });
+  if (scale < 1) throw new UsageError('--scale must be a whole number >= 1');
+  const [width, height] = parseSize(values.size).map((x) => x * scale);
+  if (width > 8192 || height > 8192) throw new UsageError(`--size ${values.size} at --scale ${scale} is ${width}x${height}, over 8192 px a side`);
   const frames = parseNumber('--frames', values.frames, { integer: true });
   if (frames < 0 || frames > 100) throw new UsageError('--frames must be 0..100');
   if (values.view !== undefined) {
@@ -216,9 +224,12 @@ export async function renderCommand(argv) {
     doubleSided: values['double-sided'], up: values.up, shading: values.shading, tent,
     clip: values['no-clip'] ? false : undefined,
   }]);
-  await writePNG(values.output, width, height, res.rgba);
+  await writePNG(values.output, width, height, res.rgba, {
+    Software: 'diffpoints render',
+    'diffpoints:render': JSON.stringify({ input: path.basename(input), mode: values.mode, size: values.size, scale, view: values.view ?? null, up: values.up, primitives: res.stats.primitives }),
+  });
   const report = {
-    output: values.output, mode: values.mode, width, height, primitives: res.stats.primitives,
+    output: values.output, mode: values.mode, width, height, scale, primitives: res.stats.primitives,
     medianFrameMs: res.medianFrameMs, frameMs: res.frameMs, stats: res.stats, renderer: res.renderer,
   };
   if (values.json) process.stdout.write(JSON.stringify(report) + '\n');
