@@ -15,6 +15,7 @@ import { decodeHash, encodeHash, sceneIdFrom, sceneUrl } from './app/url_state.j
 import { snapshotPNG, thumbnailPNG } from './app/snapshot.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
 import { initLayout } from './app/layout.js';
+import { upFromFile, upFromShape } from './app/up_axis.js';
 import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,
@@ -103,6 +104,7 @@ async function loadDP(reader, meta) {
   setBusy(`${meta.verb ?? 'loading'} ${name}`, 0, reader.total, { cancel });
   let firstDrawn = false;
   let myScene = null;
+  let firstView = null; // the view a scene opened with while the shape decides the up axis
   let result;
   try {
     result = await streamDP(reader, {
@@ -118,11 +120,14 @@ async function loadDP(reader, meta) {
         const vs = meta.viewState ?? {};
         const parametric = header.source === 'parametric';
         if (vs.material) viewer.setMaterial(vs.material);
+        const fileUp = upFromFile(meta.source?.name ?? name, header);
+        hook.upChoice = meta.keepView ? hook.upChoice : vs.up ? 'link' : fileUp ? 'file' : 'default';
         myScene = viewer.beginScene(header, {
           name, keepView: meta.keepView, reference: meta.reference ?? null,
-          up: vs.up ?? (parametric ? 'z' : 'y'), doubleSided: vs.doubleSided ?? parametric,
+          up: vs.up ?? fileUp ?? 'y', doubleSided: vs.doubleSided ?? parametric,
           camera: vs.camera, lights: vs.lights, shininess: vs.shininess, ambient: vs.ambient,
         });
+        firstView = !meta.keepView && hook.upChoice === 'default' ? { camera: viewer.getCameraState(), lights: !vs.lights } : null;
         setSceneName(name);
         current.source = meta.source ?? null;
         updateBuildable();
@@ -191,6 +196,7 @@ async function loadDP(reader, meta) {
   }
   if (cancelled()) return false;
   viewer.endScene();
+  if (firstView) chooseUpFromShape(firstView);
   hook.streaming = false;
   hook.busy = false;
   current.file = result.bytes;
@@ -206,6 +212,22 @@ async function loadDP(reader, meta) {
   showMessage(meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`);
   renderStats();
   return true;
+}
+
+// Neither the link nor the file said which way is up: the shape decides (up_axis.js),
+// unless the camera has moved since the scene opened.
+function chooseUpFromShape(first) {
+  const sc = viewer.scene;
+  const now = viewer.getCameraState();
+  const moved = [0, 1, 2].some((i) => now.position[i] !== first.camera.position[i] || now.target[i] !== first.camera.target[i]);
+  if (!sc?.dps || moved) return;
+  const { up } = upFromShape(sc.dps, sc.header.bboxMin, sc.header.bboxMax);
+  if (!up) return;
+  hook.upChoice = 'shape';
+  if (up === viewer.up) return;
+  viewer.setUp(up);
+  if (first.lights) viewer.setLights(viewer.defaultLightsForView());
+  panel?.refresh();
 }
 
 async function streamURL(url, meta) {
@@ -439,7 +461,7 @@ window.diffpoints = {
       firstFrame: hook.firstFrame, bytes: current.file ? current.file.length : hook.bytes, totalBytes: hook.totalBytes,
       bytesPerDP: current.file && s.dpCount ? current.file.length / s.dpCount : null,
       idle: viewer.idle && !hook.busy, errors: [...errorLog], lastShare: hook.lastShare ?? null,
-      progressLog: hook.progressLog ?? [],
+      progressLog: hook.progressLog ?? [], upChoice: hook.upChoice ?? null,
       error: $('message').classList.contains('error') ? $('message').textContent : null,
     };
   },

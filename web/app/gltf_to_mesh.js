@@ -8,6 +8,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
+import { checkGLB, isGLB } from './glb_check.js';
 
 export const DRACO_DECODER_PATH = '/node_modules/three/examples/jsm/libs/draco/';
 // draco3d's decoder (the npm package): its Emscripten module runs in browsers and workers
@@ -120,10 +121,13 @@ export async function loadGLTF(bytes, name, siblings = new Map()) {
   const loader = new GLTFLoader(manager);
   loader.setDRACOLoader(dracoLoader());
   try {
+    if (isGLB(bytes)) checkGLB(bytes);
     const gltf = await loader.parseAsync(bufferOf(bytes), '');
     return flattenObject(gltf.scene ?? gltf.scenes?.[0]);
   } catch (e) {
-    throw new Error(`${name}: not a readable glTF file (${e.message || e})`);
+    // the loader rejects with events and plain objects too: never print "[object Object]"
+    const why = e instanceof Error ? e.message : typeof e === 'string' ? e : e?.type ? `the loader failed on a ${e.type} event` : 'the loader failed without saying why';
+    throw new Error(`${name}: not a readable glTF file (${why})`);
   } finally {
     for (const u of urls) URL.revokeObjectURL(u);
   }
