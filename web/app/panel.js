@@ -1,7 +1,7 @@
 // The control panel (lil-gui): build parameters (re-run the build in the worker), the
-// render mode and split screen, the camera's up axis, lights (count, shininess, ambient;
-// each light's type, position or direction, diffuse and specular colour), a material
-// override, and the snapshot's size and overlay.
+// render mode, split screen and difference view, the camera's up axis, lights (count,
+// shininess, ambient; each light's type, position or direction, diffuse and specular
+// colour), a material override, and the snapshot's size and overlay.
 import GUI from 'lil-gui';
 import { ALL_MODES, BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
 
@@ -54,7 +54,7 @@ export function createPanel(container, o) {
   // --- view ---
   const view = {
     mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up,
-    doubleSided: viewer.doubleSided, resetCamera: () => viewer.resetCamera(),
+    doubleSided: viewer.doubleSided, difference: !!viewer.difference, resetCamera: () => viewer.resetCamera(),
   };
   const fv = gui.addFolder('View');
   const changed = () => o.onViewChange?.();
@@ -65,6 +65,7 @@ export function createPanel(container, o) {
       changed();
     }),
     baseline: fv.add(view, 'baseline', optionsOf(BASELINES)).name('baseline').onChange((b) => { viewer.setSplit(viewer.split, b); changed(); }),
+    difference: fv.add(view, 'difference').name('difference vs reference').onChange((on) => { viewer.setDifference(on); changed(); }),
     up: fv.add(view, 'up', ['y', 'z']).name('up axis').onChange((u) => { viewer.setUp(u); changed(); }),
     doubleSided: fv.add(view, 'doubleSided').name('double-sided').onChange((d) => { viewer.setDoubleSided(d); changed(); }),
   };
@@ -160,7 +161,7 @@ export function createPanel(container, o) {
     gui,
     /** Re-reads the viewer's state (after a scene loads or a URL state is applied). */
     refresh() {
-      Object.assign(view, { mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided });
+      Object.assign(view, { mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided, difference: !!viewer.difference });
       for (const c of Object.values(viewCtl)) c.updateDisplay();
       lights = viewer.lights.map(panelLight);
       lightsState.count = lights.length;

@@ -18,6 +18,7 @@ import { createReferenceMesh, dominantColors } from '../render/reference_mesh.js
 import { falseColorRange } from '../render/debug_views.js';
 import { makeCamera, boundsSphere, DEFAULT_VIEW, DEFAULT_FOV } from '../render/view.js';
 import { defaultLights, lightColors, MAX_LIGHTS, DEFAULT_SHININESS, DEFAULT_AMBIENT } from '../render/lights.js';
+import { pixelError, heatColor } from '../render/image_error.js';
 import { splatRadiiAsync } from './knn.js';
 
 THREE.ColorManagement.enabled = false; // as render_page.js: colours are linear, unconverted
@@ -148,6 +149,7 @@ export class Viewer {
     this.mode = 'dp';
     this.split = false;
     this.baseline = 'ep';
+    this.difference = null; // the difference pane, when shown
     this.up = 'y';
     this.doubleSided = false;
     this.material = { override: false, diffuse: [0.8, 0.55, 0.35], specular: [0.5, 0.5, 0.5] };
@@ -238,7 +240,7 @@ export class Viewer {
   resize() {
     if (!this.ok) return;
     const rect = this.container.getBoundingClientRect();
-    const n = this.split ? 2 : 1;
+    const n = (this.split ? 2 : 1) + (this.difference ? 1 : 0);
     // side by side, or stacked where app.css stacks them (a phone held upright)
     const stacked = getComputedStyle(this.container).flexDirection === 'column';
     const w = stacked ? rect.width : rect.width / n, h = stacked ? rect.height / n : rect.height;
@@ -246,6 +248,7 @@ export class Viewer {
     this.pixelRatio = ratio;
     let changed = false;
     for (const p of this._visiblePanes()) changed = p.setSize(Math.floor(w) * ratio, Math.floor(h) * ratio) || changed;
+    if (this.difference) this.difference.size = [Math.floor(w), Math.floor(h)];
     this.camera.aspect = Math.max(1, Math.floor(w)) / Math.max(1, Math.floor(h));
     this.camera.updateProjectionMatrix();
     if (changed) this.requestDraw();
@@ -294,6 +297,97 @@ export class Viewer {
     this._updateLabels();
     this.resize();
     this.requestDraw();
+  }
+
+  /**
+   * The difference pane beside the others: the per-pixel error of the main pane's mode
+   * against the reference mesh, as a heat map (image_error.js: RMS over RGB, 0 black to
+   * 32 of 255 and more pale yellow) with the PSNR over the union of the silhouettes, as
+   * `diffpoints compare` measures it. Recomputed once the view has settled.
+   */
+  setDifference(on) {
+    if (!!on === !!this.difference) return;
+    if (on) {
+      const el = document.createElement('div');
+      el.className = 'pane pane-difference';
+      const canvas = document.createElement('canvas');
+      const label = document.createElement('div');
+      label.className = 'pane-label';
+      const note = document.createElement('div');
+      note.className = 'pane-note';
+      note.hidden = true;
+      el.append(canvas, label, note);
+      this.container.append(el);
+      this.difference = { el, canvas, label, note, size: [1, 1], key: null, busy: false, pending: false, again: false, timer: null, last: null };
+      this.container.classList.add('difference');
+    } else {
+      clearTimeout(this.difference.timer);
+      this.difference.el.remove();
+      this.difference = null;
+      this.container.classList.remove('difference');
+    }
+    this.resize();
+    this.requestDraw();
+  }
+
+  _scheduleDifference() {
+    const d = this.difference;
+    if (!d) return;
+    clearTimeout(d.timer);
+    d.pending = true;
+    d.timer = setTimeout(() => {
+      if (d.busy) return void (d.again = true); // after this one
+      this._updateDifference(d).finally(() => {
+        d.pending = false;
+        if (d.again) {
+          d.again = false;
+          this._scheduleDifference();
+        }
+      });
+    }, 150);
+  }
+
+  async _updateDifference(d) {
+    const sc = this.scene;
+    if (d !== this.difference) return;
+    const [w, h] = d.size;
+    const cam = [...this.camera.matrixWorld.elements, this.camera.aspect].map((x) => x.toFixed(6)).join(',');
+    const key = `${this.mode}|${this.doubleSided}|${this.rigVersion}|${sc?.id}|${sc?.meshId}|${sc?.complete}|${w}x${h}|${cam}`;
+    if (key === d.key) return;
+    const show = (note, label = '') => {
+      d.note.textContent = note;
+      d.note.hidden = !note;
+      d.label.textContent = label;
+    };
+    if (!sc?.complete) return show('difference: waits for the whole scene…');
+    if (!sc.reference) return show('difference: this scene came without its source model — open the model file to compare with it');
+    d.busy = true;
+    try {
+      const { canvas } = await this.renderImage({ width: w, height: h, modes: [this.mode, 'reference'] });
+      if (d !== this.difference) return;
+      const px = canvas.getContext('2d').getImageData(0, 0, 2 * w, h);
+      const half = (k) => {
+        const data = new Uint8ClampedArray(4 * w * h);
+        for (let y = 0; y < h; y++) data.set(px.data.subarray(4 * (y * 2 * w + k * w), 4 * (y * 2 * w + k * w + w)), 4 * y * w);
+        return { width: w, height: h, data };
+      };
+      const r = pixelError(half(0), half(1), BACKGROUND);
+      const heat = new ImageData(w, h);
+      for (let p = 0; p < w * h; p++) {
+        const c = Number.isNaN(r.error[p]) ? BACKGROUND : heatColor(r.error[p]);
+        heat.data.set([c[0], c[1], c[2], 255], 4 * p);
+      }
+      d.canvas.width = w;
+      d.canvas.height = h;
+      d.canvas.getContext('2d').putImageData(heat, 0, 0);
+      d.key = key;
+      d.last = { mode: this.mode, psnr: r.psnr, mse: r.mse, union: r.union, width: w, height: h };
+      show('', `|${MODE_LABELS[this.mode] ?? this.mode} − reference|: PSNR ${Number.isFinite(r.psnr) ? `${r.psnr.toFixed(2)} dB` : '∞ (identical)'}`);
+    } catch (e) {
+      show(`difference: ${e.message}`);
+    } finally {
+      d.busy = false;
+    }
   }
 
   setUp(up) {
@@ -633,6 +727,7 @@ export class Viewer {
     const finish = () => {
       f.inFlight = false;
       f.ms = performance.now() - f.t0;
+      this._scheduleDifference();
       this.hooks.onStats?.(this.stats());
       if (f.dirty) this._schedule();
       else this._emitIdle();
@@ -654,7 +749,8 @@ export class Viewer {
   /** Nothing waiting to be drawn, nothing being prepared, the last frame finished. */
   get idle() {
     const f = this.frame;
-    return !f.dirty && !f.scheduled && !f.preparing && !f.inFlight && this._visiblePanes().every((p) => !p.building);
+    const d = this.difference;
+    return !f.dirty && !f.scheduled && !f.preparing && !f.inFlight && this._visiblePanes().every((p) => !p.building) && !(d && (d.pending || d.busy));
   }
 
   stats() {
@@ -662,7 +758,7 @@ export class Viewer {
     return {
       mode: this.mode, split: this.split, baseline: this.baseline,
       dps: sc ? sc.loaded : 0, dpCount: sc ? sc.header.dpCount : 0, complete: sc ? sc.complete : false,
-      panes: f.last?.drawn ?? [], frameMs: f.ms, draws: f.draws,
+      panes: f.last?.drawn ?? [], frameMs: f.ms, draws: f.draws, difference: this.difference?.last ?? null,
     };
   }
 
@@ -674,17 +770,20 @@ export class Viewer {
    * Resolves { canvas (2D, panes side by side), tiles, tile }. The panes' canvases serve
    * as the tiles' drawing buffers and are given back, redrawn, before anything is shown.
    */
-  async renderImage({ width, height, panes = 'visible', maxTile = 4096 }) {
+  async renderImage({ width, height, panes = 'visible', modes = null, maxTile = 4096 }) {
     if (!this.ok) throw new Error(this.error);
-    const list = panes === 'main' ? [this._pane('main')] : this._visiblePanes();
-    const gl = list[0].gl;
+    // modes: those modes side by side, all drawn by the main pane's renderer
+    const main = this._pane('main');
+    const jobs = modes ? modes.map((mode) => ({ pane: main, mode }))
+      : (panes === 'main' ? [main] : this._visiblePanes()).map((p) => ({ pane: p, mode: this._paneMode(p) }));
+    const list = [...new Set(jobs.map((j) => j.pane))];
+    const gl = main.gl;
     const limit = Math.min(gl.getParameter(gl.MAX_RENDERBUFFER_SIZE), gl.getParameter(gl.MAX_TEXTURE_SIZE), ...gl.getParameter(gl.MAX_VIEWPORT_DIMS));
     const tile = Math.max(16, Math.min(maxTile, limit));
     const tw = Math.min(tile, width), th = Math.min(tile, height);
     // every tile is tw×th (the last ones reach past the image's edge), so one drawable a pane serves them all
     const drawables = [];
-    for (const p of list) {
-      const mode = this._paneMode(p);
+    for (const { pane: p, mode } of jobs) {
       const d = await this._buildDrawable({ ...p, width: tw, height: th, renderer: p.renderer }, mode);
       if (!d.draw) {
         for (const x of drawables) x.dispose?.();
@@ -693,7 +792,7 @@ export class Viewer {
       drawables.push(d);
     }
     const out = document.createElement('canvas');
-    out.width = width * list.length;
+    out.width = width * jobs.length;
     out.height = height;
     const ctx = out.getContext('2d');
     const camera = this.camera.clone();
@@ -701,7 +800,7 @@ export class Viewer {
     this._clipPlanes(camera);
     let tiles = 0;
     try {
-      list.forEach((p, k) => {
+      jobs.forEach(({ pane: p }, k) => {
         const r = p.renderer;
         r.setSize(tw, th, false);
         if (p.gl.drawingBufferWidth !== tw || p.gl.drawingBufferHeight !== th) {
