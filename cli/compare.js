@@ -9,6 +9,7 @@
 import { readFile } from 'node:fs/promises';
 import { parseArgs } from 'node:util';
 import { UsageError } from './args.js';
+import { pixelError } from '../web/render/image_error.js';
 
 export const compareUsage = 'diffpoints compare <image.png> <reference.png> [--background r,g,b] [--json]';
 
@@ -66,16 +67,12 @@ export function compareImages(img, ref, { background = [0, 0, 0] } = {}) {
   }
   const w = img.width, h = img.height, n = w * h;
   const fa = foreground(img, background), fb = foreground(ref, background);
-  let union = 0, sse = 0, holes = 0, interiorHoles = 0, extra = 0, refPixels = 0, imgPixels = 0;
+  let union = 0, holes = 0, interiorHoles = 0, extra = 0, refPixels = 0, imgPixels = 0;
   for (let i = 0; i < n; i++) {
     refPixels += fb[i];
     imgPixels += fa[i];
     if (!(fa[i] || fb[i])) continue;
     union++;
-    for (let c = 0; c < 3; c++) {
-      const e = img.data[4 * i + c] - ref.data[4 * i + c];
-      sse += e * e;
-    }
     if (fb[i] && !fa[i]) {
       holes++;
       const x = i % w, y = (i - x) / w;
@@ -90,8 +87,7 @@ export function compareImages(img, ref, { background = [0, 0, 0] } = {}) {
     }
     if (fa[i] && !fb[i]) extra++;
   }
-  const mse = union ? sse / (3 * union) : 0;
-  const psnr = mse === 0 ? Infinity : 10 * Math.log10((255 * 255) / mse);
+  const { psnr, mse } = pixelError(img, ref, background); // the app's difference view measures the same
   // SSIM
   const x = luma(img), y = luma(ref);
   const xx = new Float64Array(n), yy = new Float64Array(n), xy = new Float64Array(n);
