@@ -1,28 +1,18 @@
 // The difference view (Viewer.setDifference, render/image_error.js): beside the split view,
 // the per-pixel error of the current mode against the reference as a heat map, with the
 // PSNR — the number `diffpoints compare` gives for the same two renders.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { PNG } from 'pngjs';
 import { compareImages } from '../cli/compare.js';
-import { startServer, launchBrowser, openPage, waitLoaded, BACKGROUND, saveShot } from './app_helpers.js';
+import { appFixture, openPage, waitLoaded, BACKGROUND, saveShot } from './app_helpers.js';
 
-let srv, browser;
-
-before(async () => {
-  srv = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await srv?.close();
-});
+const app = appFixture();
 
 const settle = (page) => page.waitForFunction(() => window.diffpoints.stats.idle, null, { timeout: 120000, polling: 100 });
 
 test('the difference pane shows the error against the reference and its PSNR', async () => {
-  const { page, errors } = await openPage(browser, srv.base, { viewport: { width: 1260, height: 480 } });
+  const { page, errors } = await openPage(app.browser, app.srv.base, { viewport: { width: 1260, height: 480 } });
   await waitLoaded(page);
   await page.evaluate(() => { window.diffpoints.viewer.setSplit(true, 'ep'); window.diffpoints.viewer.setDifference(true); });
   await page.waitForTimeout(200);

@@ -3,22 +3,12 @@
 // the same standing on y opens Y-up, a sphere (no base) keeps y; glTF is Y-up whatever the
 // shape; a link's up= wins, and the choice goes into the share link. And a truncated GLB
 // is reported in words.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { Document, NodeIO } from '@gltf-transform/core';
-import { startServer, launchBrowser, openPage, waitLoaded, openFile, buildDP } from './app_helpers.js';
+import { appFixture, openPage, waitLoaded, openFile, buildDP } from './app_helpers.js';
 
-let srv, browser;
-
-before(async () => {
-  srv = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await srv?.close();
-});
+const app = appFixture();
 
 /**
  * A closed cylinder (radius 1, height 1) standing on `up`, caps tessellated in rings so
@@ -90,7 +80,7 @@ async function glb({ position, index }) {
 const state = (page) => page.evaluate(() => ({ up: window.diffpoints.viewState().up, choice: window.diffpoints.stats.upChoice, error: window.diffpoints.stats.error }));
 
 test('a mesh opens with its flat base down; glTF is Y-up; a sphere keeps y', async () => {
-  const { page, errors } = await openPage(browser, srv.base);
+  const { page, errors } = await openPage(app.browser, app.srv.base);
   await waitLoaded(page);
   let loads = 1;
   const open = async (name, bytes) => {
@@ -110,11 +100,11 @@ test('a mesh opens with its flat base down; glTF is Y-up; a sphere keeps y', asy
 
 test('a link\'s up= wins over the shape; the shape\'s choice goes into the share link', async () => {
   const dp = await buildDP(obj(cylinder('z')), undefined, 'standing-on-z.obj');
-  let { page } = await openPage(browser, `${srv.base}#up=y`, { defaultScene: dp });
+  let { page } = await openPage(app.browser, `${app.srv.base}#up=y`, { defaultScene: dp });
   await waitLoaded(page);
   assert.deepEqual(await state(page), { up: 'y', choice: 'link', error: null });
   await page.close();
-  ({ page } = await openPage(browser, srv.base, { defaultScene: dp }));
+  ({ page } = await openPage(app.browser, app.srv.base, { defaultScene: dp }));
   await waitLoaded(page);
   assert.deepEqual(await state(page), { up: 'z', choice: 'shape', error: null });
   await page.click('#share');
@@ -124,7 +114,7 @@ test('a link\'s up= wins over the shape; the shape\'s choice goes into the share
 });
 
 test('a truncated GLB says what is wrong in words', async () => {
-  const { page } = await openPage(browser, srv.base);
+  const { page } = await openPage(app.browser, app.srv.base);
   await waitLoaded(page);
   const whole = await glb(cylinder('y'));
   await openFile(page, 'cut.glb', whole.subarray(0, whole.length >> 1));

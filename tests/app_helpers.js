@@ -8,6 +8,7 @@ import http from 'node:http';
 import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { before, after } from 'node:test';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { createAppServer } from '../server/app_server.js';
@@ -92,6 +93,23 @@ export async function startServer({ slow = {} } = {}) {
 
 export function launchBrowser() {
   return chromium.launch({ executablePath: chromiumPath(), args: CHROMIUM_ARGS, headless: true });
+}
+
+/**
+ * The app server and a browser for a test file: started before its tests, closed after.
+ * Returns { srv, browser }, filled in once they are up.
+ */
+export function appFixture(options = {}) {
+  const f = { srv: null, browser: null };
+  before(async () => {
+    f.srv = await startServer(options);
+    f.browser = await launchBrowser();
+  });
+  after(async () => {
+    await f.browser?.close();
+    await f.srv?.close();
+  });
+  return f;
 }
 
 /** A page that collects its errors; `defaultScene` (bytes) replaces the teapot. */

@@ -3,28 +3,18 @@
 // panel closed or open; the canvas follows the device pixel ratio; and the camera answers
 // touch sent through CDP Input.dispatchTouchEvent as a phone sends it: one finger orbits,
 // a pinch zooms, two fingers moving together pan, and a double tap re-frames the model.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, waitLoaded } from './app_helpers.js';
+import { appFixture, waitLoaded } from './app_helpers.js';
 
-let srv, browser;
-
-before(async () => {
-  srv = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await srv?.close();
-});
+const app = appFixture();
 
 async function openPhone(width, height = 844) {
-  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 2, hasTouch: true, isMobile: true });
+  const context = await app.browser.newContext({ viewport: { width, height }, deviceScaleFactor: 2, hasTouch: true, isMobile: true });
   const page = await context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
-  await page.goto(srv.base);
+  await page.goto(app.srv.base);
   await waitLoaded(page);
   return { context, page, errors };
 }
@@ -101,8 +91,8 @@ for (const width of [320, 390, 430]) {
 }
 
 test('on a desktop the actions stay in the header and the canvas at 1 CSS pixel', async () => {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  await page.goto(srv.base);
+  const page = await app.browser.newPage({ viewport: { width: 1280, height: 720 } });
+  await page.goto(app.srv.base);
   await waitLoaded(page);
   assert.equal(await page.isVisible('#menu-button'), false);
   const header = await rect(page, 'header');
