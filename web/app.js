@@ -4,7 +4,8 @@
 // screen), the lights and the material; share uploads the .dp and links to it with the
 // view in the URL. Modules: app/viewer.js (drawing), app/scene_stream.js (incremental
 // decoding), app/file_open.js + app/gltf_to_mesh.js (inputs), app/panel.js (lil-gui),
-// app/share.js + app/url_state.js (links).
+// app/share.js + app/url_state.js (links), app/snapshot.js (PNGs, the share thumbnail),
+// app/up_axis.js (the first view), app/layout.js (narrow screens).
 import { CoreClient } from './core_client.js';
 import { Viewer, ALL_MODES, BASELINES, MODE_LABELS } from './app/viewer.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
