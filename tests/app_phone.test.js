@@ -5,7 +5,9 @@
 // a pinch zooms, two fingers moving together pan, and a double tap re-frames the model.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { appFixture, waitLoaded } from './app_helpers.js';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { appFixture, startServer, waitLoaded, root } from './app_helpers.js';
 
 const app = appFixture();
 
@@ -90,6 +92,24 @@ for (const width of [320, 390, 430]) {
   });
 }
 
+test('at 320 px, while the scene streams, the progress spans the width inside the viewport', async () => {
+  const size = readFileSync(path.join(root, 'public', 'scenes', 'teapot.dp')).length;
+  const slow = await startServer({ slow: { '/public/scenes/teapot.dp': size / 6 } }); // ~6 s
+  const context = await app.browser.newContext({ viewport: { width: 320, height: 640 }, deviceScaleFactor: 2, hasTouch: true, isMobile: true });
+  const page = await context.newPage();
+  await page.goto(slow.base);
+  await page.waitForFunction(() => (window.diffpoints?.stats?.dps ?? 0) > 0 && window.diffpoints.stats.streaming, null, { timeout: 60000, polling: 50 });
+  const r = await boxesOutside(page);
+  assert.equal(r.scrollWidth, r.W);
+  assert.deepEqual(r.out, []);
+  const status = await rect(page, '#status');
+  assert.ok(status.width > 0.9 * 300, `status box ${JSON.stringify(status)}`);
+  const progress = await rect(page, '#progress');
+  assert.ok(progress.width > 0.5 * status.width, `progress bar ${progress.width} px`);
+  await context.close();
+  await slow.close();
+});
+
 test('on a desktop the actions stay in the header and the canvas at 1 CSS pixel', async () => {
   const page = await app.browser.newPage({ viewport: { width: 1280, height: 720 } });
   await page.goto(app.srv.base);
@@ -122,7 +142,7 @@ async function touch(cdp, fingers) {
   for (let i = 1; i < fingers[0].length; i++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: at(i) });
   await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
 }
-const path = (x0, y0, x1, y1, n = 8) => Array.from({ length: n + 1 }, (_, i) => [x0 + ((x1 - x0) * i) / n, y0 + ((y1 - y0) * i) / n]);
+const line = (x0, y0, x1, y1, n = 8) => Array.from({ length: n + 1 }, (_, i) => [x0 + ((x1 - x0) * i) / n, y0 + ((y1 - y0) * i) / n]);
 
 test('touch: one finger orbits, a pinch zooms, two fingers pan, a double tap re-frames', async () => {
   const { context, page, errors } = await openPhone(390);
@@ -131,17 +151,17 @@ test('touch: one finger orbits, a pinch zooms, two fingers pan, a double tap re-
   const cx = v.x + v.width / 2, cy = v.y + v.height / 2;
 
   const c0 = await camera(page);
-  await touch(cdp, [path(cx - 60, cy, cx + 60, cy + 30)]);
+  await touch(cdp, [line(cx - 60, cy, cx + 60, cy + 30)]);
   const c1 = await camera(page);
   assert.ok(len(sub(c1.p, c0.p)) > 0.05 * c0.dist, `one finger moved the camera (${len(sub(c1.p, c0.p))})`);
   assert.ok(len(sub(c1.t, c0.t)) < 1e-9, 'an orbit keeps the target');
   assert.ok(Math.abs(c1.dist - c0.dist) < 1e-6 * c0.dist, 'an orbit keeps the distance');
 
-  await touch(cdp, [path(cx - 30, cy, cx - 120, cy), path(cx + 30, cy, cx + 120, cy)]);
+  await touch(cdp, [line(cx - 30, cy, cx - 120, cy), line(cx + 30, cy, cx + 120, cy)]);
   const c2 = await camera(page);
   assert.ok(c2.dist < 0.8 * c1.dist, `fingers apart zoom in: ${c1.dist.toFixed(3)} → ${c2.dist.toFixed(3)}`);
 
-  await touch(cdp, [path(cx - 40, cy, cx - 40, cy + 120), path(cx + 40, cy, cx + 40, cy + 120)]);
+  await touch(cdp, [line(cx - 40, cy, cx - 40, cy + 120), line(cx + 40, cy, cx + 40, cy + 120)]);
   const c3 = await camera(page);
   assert.ok(len(sub(c3.t, c2.t)) > 0.05 * c2.dist, `two fingers together pan: target moved ${len(sub(c3.t, c2.t))}`);
   assert.ok(Math.abs(c3.dist - c2.dist) < 0.05 * c2.dist, 'a pan barely zooms');
