@@ -35,13 +35,13 @@ export { MAX_LIGHTS };
 
 const isDPMode = (m) => DP_MODES.includes(m) || DEBUG_MODES.includes(m);
 
+// a tap: shorter and smaller than this; a double tap: two taps this close in time
+const DOUBLE_TAP = { ms: 350, px: 12 };
+
 // The canvases follow the device pixel ratio up to 2, and to at most ~2.1 Mpx in all
 // (1920×1080): a phone at DPR 3 or a large high-DPI screen would otherwise ask 4–9× the
 // fragments of its CSS size, which software GL (SwiftShader) and phone GPUs cannot keep
 // interactive.
-// a tap: shorter and smaller than this; a double tap: two taps this close in time
-const DOUBLE_TAP = { ms: 350, px: 12 };
-
 export const MAX_PIXEL_RATIO = 2;
 export const MAX_CANVAS_PIXELS = 1920 * 1080;
 
@@ -50,7 +50,6 @@ export function canvasPixelRatio(dpr, w, h, n = 1) {
   const budget = Math.sqrt(MAX_CANVAS_PIXELS / Math.max(1, n * w * h));
   return Math.max(Math.min(1, dpr || 1), Math.min(dpr || 1, MAX_PIXEL_RATIO, budget));
 }
-
 
 function recolor(dps, material) {
   if (!material?.override) return dps;
