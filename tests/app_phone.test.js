@@ -110,6 +110,22 @@ test('at 320 px, while the scene streams, the progress spans the width inside th
   await slow.close();
 });
 
+test('at 320 px the share box fits, its link across the width', async () => {
+  const { context, page, errors } = await openPhone(320, 640);
+  await page.click('#menu-button');
+  await page.click('#share');
+  await page.waitForSelector('#share-box:not([hidden])', { timeout: 30000 });
+  await page.waitForFunction(() => window.diffpoints.stats.lastShare?.thumbnail || window.diffpoints.stats.lastShare?.thumbnailError, null, { timeout: 60000 });
+  const r = await boxesOutside(page);
+  assert.equal(r.scrollWidth, r.W);
+  assert.deepEqual(r.out, []);
+  const url = await rect(page, '#share-url');
+  assert.ok(url.width > 250, `link field ${url.width} px`);
+  assert.equal(await page.isVisible('#share'), false, 'the menu closed after the choice');
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('on a desktop the actions stay in the header and the canvas at 1 CSS pixel', async () => {
   const page = await app.browser.newPage({ viewport: { width: 1280, height: 720 } });
   await page.goto(app.srv.base);

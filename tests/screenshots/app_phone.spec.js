@@ -7,6 +7,19 @@
 import { test as base, expect } from '@playwright/test';
 import { createAppServer } from '../../server/app_server.js';
 
+// Nothing left to draw and nothing moving: the viewer idle, its canvas at twice its CSS
+// size, and neither changed over two looks 250 ms apart (opening the sheet resizes the
+// view while lil-gui's transition runs).
+function settle(page) {
+  return page.waitForFunction(() => {
+    const s = window.diffpoints.stats, c = document.querySelector('#viewport canvas');
+    const key = `${s.draws}|${c.width}x${c.height}|${c.clientWidth}x${c.clientHeight}`;
+    const same = window.settleKey === key;
+    window.settleKey = key;
+    return same && s.idle && c.width === 2 * c.clientWidth && c.height === 2 * c.clientHeight;
+  }, null, { timeout: 60_000, polling: 250 });
+}
+
 const test = base.extend({
   appServer: [async ({}, use) => {
     const server = createAppServer();
@@ -20,6 +33,7 @@ const test = base.extend({
     page.on('pageerror', (e) => errors.push(String(e)));
     await page.goto(appServer);
     await page.waitForFunction(() => window.diffpoints?.stats?.loads >= 1 && window.diffpoints.stats.idle, null, { timeout: 60_000, polling: 100 });
+    await settle(page);
     await use(page);
     expect(errors).toEqual([]);
   },
@@ -40,6 +54,6 @@ test('phone: the actions menu open', async ({ app }) => {
 
 test('phone: the panel open as a bottom sheet', async ({ app }) => {
   await app.click('#panel > .lil-title');
-  await app.waitForFunction(() => window.diffpoints.stats.idle, null, { timeout: 60_000, polling: 100 });
+  await settle(app);
   await shot(app, 'phone-390x844-panel.png');
 });
