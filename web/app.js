@@ -4,15 +4,19 @@
 // screen), the lights and the material; share uploads the .dp and links to it with the
 // view in the URL. Modules: app/viewer.js (drawing), app/scene_stream.js (incremental
 // decoding), app/file_open.js + app/gltf_to_mesh.js (inputs), app/panel.js (lil-gui),
-// app/share.js + app/url_state.js (links).
+// app/share.js + app/url_state.js (links), app/snapshot.js (PNGs, the share thumbnail),
+// app/up_axis.js (the first view), app/layout.js (narrow screens).
 import { CoreClient } from './core_client.js';
 import { Viewer, ALL_MODES, BASELINES, MODE_LABELS } from './app/viewer.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
 import { readInput, ACCEPT, parseReference } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
-import { uploadScene, shareLink } from './app/share.js';
-import { decodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
+import { uploadScene, uploadThumbnail, shareLink } from './app/share.js';
+import { decodeHash, encodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
+import { snapshotPNG, thumbnailPNG } from './app/snapshot.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
+import { initLayout } from './app/layout.js';
+import { upFromFile, upFromShape } from './app/up_axis.js';
 import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,
@@ -28,7 +32,7 @@ const DEFAULT_SCENE = {
 const hook = {
   loads: 0, streamDraws: 0, firstFrame: null, streaming: false, bytes: 0, totalBytes: null, busy: false,
 };
-const current = { name: null, file: null, source: null, reference: null, header: null, report: null };
+const current = { name: null, file: null, source: null, reference: null, header: null, report: null, sharedId: null };
 let generation = 0;
 let buildsInFlight = 0;
 const core = new CoreClient();
@@ -101,6 +105,7 @@ async function loadDP(reader, meta) {
   setBusy(`${meta.verb ?? 'loading'} ${name}`, 0, reader.total, { cancel });
   let firstDrawn = false;
   let myScene = null;
+  let firstView = null; // the view a scene opened with while the shape decides the up axis
   let result;
   try {
     result = await streamDP(reader, {
@@ -112,14 +117,18 @@ async function loadDP(reader, meta) {
         hook.totalBytes = reader.total ?? null;
         current.file = null;
         current.header = header;
+        current.sharedId = meta.sharedId ?? null;
         const vs = meta.viewState ?? {};
         const parametric = header.source === 'parametric';
         if (vs.material) viewer.setMaterial(vs.material);
+        const fileUp = upFromFile(meta.source?.name ?? name, header);
+        hook.upChoice = meta.keepView ? hook.upChoice : vs.up ? 'link' : fileUp ? 'file' : 'default';
         myScene = viewer.beginScene(header, {
           name, keepView: meta.keepView, reference: meta.reference ?? null,
-          up: vs.up ?? (parametric ? 'z' : 'y'), doubleSided: vs.doubleSided ?? parametric,
+          up: vs.up ?? fileUp ?? 'y', doubleSided: vs.doubleSided ?? parametric,
           camera: vs.camera, lights: vs.lights, shininess: vs.shininess, ambient: vs.ambient,
         });
+        firstView = !meta.keepView && hook.upChoice === 'default' ? { camera: viewer.getCameraState(), lights: !vs.lights } : null;
         setSceneName(name);
         current.source = meta.source ?? null;
         updateBuildable();
@@ -188,6 +197,7 @@ async function loadDP(reader, meta) {
   }
   if (cancelled()) return false;
   viewer.endScene();
+  if (firstView) chooseUpFromShape(firstView);
   hook.streaming = false;
   hook.busy = false;
   current.file = result.bytes;
@@ -203,6 +213,22 @@ async function loadDP(reader, meta) {
   showMessage(meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`);
   renderStats();
   return true;
+}
+
+// Neither the link nor the file said which way is up: the shape decides (up_axis.js),
+// unless the camera has moved since the scene opened.
+function chooseUpFromShape(first) {
+  const sc = viewer.scene;
+  const now = viewer.getCameraState();
+  const moved = [0, 1, 2].some((i) => now.position[i] !== first.camera.position[i] || now.target[i] !== first.camera.target[i]);
+  if (!sc?.dps || moved) return;
+  const { up } = upFromShape(sc.dps, sc.header.bboxMin, sc.header.bboxMax);
+  if (!up) return;
+  hook.upChoice = 'shape';
+  if (up === viewer.up) return;
+  viewer.setUp(up);
+  if (first.lights) viewer.setLights(viewer.defaultLightsForView());
+  panel?.refresh();
 }
 
 async function streamURL(url, meta) {
@@ -326,6 +352,41 @@ function viewState() {
   };
 }
 
+// The PNG text chunks of a snapshot: what it shows and how to see it again.
+function snapshotText() {
+  const h = current.header;
+  const scene = { name: current.name, id: current.sharedId ?? null, bytes: current.file?.length ?? null };
+  if (h) Object.assign(scene, { dpCount: h.dpCount, sampleCount: h.sampleCount, source: h.source, bboxMin: h.bboxMin, bboxMax: h.bboxMax });
+  const build = h ? { eps: h.eps, delta: h.delta, encoding: h.encodingName, grid: h.source === 'parametric' ? h.grid : undefined, fit: (h.flags & FLAG_SIZED_RECORDS) !== 0 || undefined } : {};
+  if (current.report && panel) Object.assign(build, panel.buildValues());
+  return {
+    Software: `diffpoints (${$('core-version').textContent})`,
+    'diffpoints:scene': JSON.stringify(scene),
+    'diffpoints:view': encodeHash(viewState()),
+    'diffpoints:build': JSON.stringify(build),
+  };
+}
+
+/** opts: { scale, width, overlay (bool), maxTile }: the PNG's bytes and what it is. */
+async function snapshot(opts = {}) {
+  const labels = viewer.stats().split ? [viewer.mode, viewer.baseline].map((m) => MODE_LABELS[m] ?? m) : [MODE_LABELS[viewer.mode] ?? viewer.mode];
+  const caption = current.header ? `${current.name} · ${fmt(current.header.dpCount)} DPs${viewer.stats().split ? '' : ` · ${labels[0]}`}` : '';
+  return snapshotPNG(viewer, { ...opts, overlay: opts.overlay ? { labels, caption } : false, text: snapshotText() });
+}
+
+async function savePNG(opts = panel?.snapshotValues() ?? {}) {
+  $('download-png').disabled = true;
+  try {
+    const png = await snapshot(opts);
+    download(new Blob([png.bytes], { type: 'image/png' }), `${(current.name ?? 'scene').replace(/\.dp$/, '')}-${viewer.mode}${viewer.split ? `-vs-${viewer.baseline}` : ''}.png`);
+    if (png.scale !== 1 || png.tiles > 1 || png.limited) showMessage(`PNG ${png.width}×${png.height}${png.tiles > 1 ? ` in ${png.tiles} tiles` : ''}${png.limited ? ' (limited to 8192 px a side)' : ''}`);
+  } catch (e) {
+    showMessage(`PNG: ${e.message}`, true);
+  } finally {
+    updateButtons();
+  }
+}
+
 async function share() {
   if (!current.file) return;
   $('share').disabled = true;
@@ -333,12 +394,20 @@ async function share() {
   try {
     const uploaded = await uploadScene(current.file);
     const link = shareLink(uploaded, viewState());
+    current.sharedId = uploaded.id;
     hook.lastShare = { ...uploaded, link };
     $('share-url').value = link;
     $('open-share').href = link;
     $('share-box').hidden = false;
     $('share-url').select();
     showMessage(`shared as ${uploaded.id}`);
+    // the picture the link unfurls with; the link works without it
+    try {
+      hook.lastShare.thumbnail = await uploadThumbnail(uploaded.id, await thumbnailPNG(viewer, snapshotText()));
+    } catch (e) {
+      hook.lastShare.thumbnailError = e.message;
+      showMessage(`shared as ${uploaded.id}; its preview picture was not stored: ${e.message}`);
+    }
   } catch (e) {
     showMessage(`share: ${e.message}`, true);
   } finally {
@@ -347,15 +416,14 @@ async function share() {
 }
 
 $('file-input').accept = ACCEPT;
+initLayout({ header: document.querySelector('header'), menuButton: $('menu-button'), actions: $('actions'), main: $('drop-zone'), sheet: $('panel-container') });
 $('file-input').onchange = (e) => {
   const files = e.target.files;
   if (files && files.length) openFiles(files).finally(() => { e.target.value = ''; });
 };
 $('cancel').onclick = cancelBusy;
 $('download-dp').onclick = () => current.file && download(new Blob([current.file], { type: 'application/octet-stream' }), current.name ?? 'scene.dp');
-$('download-png').onclick = () => {
-  viewer.snapshotCanvas().toBlob((b) => b && download(b, `${(current.name ?? 'scene').replace(/\.dp$/, '')}-${viewer.mode}${viewer.split ? `-vs-${viewer.baseline}` : ''}.png`), 'image/png');
-};
+$('download-png').onclick = () => savePNG();
 $('share').onclick = share;
 $('copy-share').onclick = () => {
   navigator.clipboard?.writeText($('share-url').value).then(() => showMessage('link copied'), () => $('share-url').select());
@@ -394,12 +462,19 @@ window.diffpoints = {
       firstFrame: hook.firstFrame, bytes: current.file ? current.file.length : hook.bytes, totalBytes: hook.totalBytes,
       bytesPerDP: current.file && s.dpCount ? current.file.length / s.dpCount : null,
       idle: viewer.idle && !hook.busy, errors: [...errorLog], lastShare: hook.lastShare ?? null,
-      progressLog: hook.progressLog ?? [],
+      progressLog: hook.progressLog ?? [], upChoice: hook.upChoice ?? null,
       error: $('message').classList.contains('error') ? $('message').textContent : null,
     };
   },
   viewState,
   snapshot: () => viewer.snapshotCanvas().toDataURL('image/png'),
+  /** A snapshot PNG (snapshot.js) as base64 with its size and tiles. */
+  snapshotPNG: async (opts) => {
+    const png = await snapshot(opts);
+    let bin = '';
+    for (let i = 0; i < png.bytes.length; i += 0x8000) bin += String.fromCharCode(...png.bytes.subarray(i, i + 0x8000));
+    return { ...png, bytes: btoa(bin) };
+  },
   setCamera: (c) => viewer.setCameraState(c),
   openFiles,
 };
@@ -426,6 +501,7 @@ if (!viewer.ok) {
       buildModel(current.source, { keepView: true });
     },
     onViewChange: () => renderStats(),
+    onSnapshot: (opts) => savePNG(opts),
     onError: (m) => showMessage(m, true),
   });
   const vs = hashState.state;

@@ -18,6 +18,7 @@ import { createReferenceMesh, dominantColors } from '../render/reference_mesh.js
 import { falseColorRange } from '../render/debug_views.js';
 import { makeCamera, boundsSphere, DEFAULT_VIEW, DEFAULT_FOV } from '../render/view.js';
 import { defaultLights, lightColors, MAX_LIGHTS, DEFAULT_SHININESS, DEFAULT_AMBIENT } from '../render/lights.js';
+import { pixelError, heatColor } from '../render/image_error.js';
 import { splatRadiiAsync } from './knn.js';
 
 THREE.ColorManagement.enabled = false; // as render_page.js: colours are linear, unconverted
@@ -34,6 +35,21 @@ export { MAX_LIGHTS };
 
 const isDPMode = (m) => DP_MODES.includes(m) || DEBUG_MODES.includes(m);
 
+// a tap: shorter and smaller than this; a double tap: two taps this close in time
+const DOUBLE_TAP = { ms: 350, px: 12 };
+
+// The canvases follow the device pixel ratio up to 2, and to at most ~2.1 Mpx in all
+// (1920×1080): a phone at DPR 3 or a large high-DPI screen would otherwise ask 4–9× the
+// fragments of its CSS size, which software GL (SwiftShader) and phone GPUs cannot keep
+// interactive.
+export const MAX_PIXEL_RATIO = 2;
+export const MAX_CANVAS_PIXELS = 1920 * 1080;
+
+/** The pixel ratio for panes of w×h CSS pixels (n of them) at device ratio dpr. */
+export function canvasPixelRatio(dpr, w, h, n = 1) {
+  const budget = Math.sqrt(MAX_CANVAS_PIXELS / Math.max(1, n * w * h));
+  return Math.max(Math.min(1, dpr || 1), Math.min(dpr || 1, MAX_PIXEL_RATIO, budget));
+}
 
 function recolor(dps, material) {
   if (!material?.override) return dps;
@@ -132,6 +148,7 @@ export class Viewer {
     this.mode = 'dp';
     this.split = false;
     this.baseline = 'ep';
+    this.difference = null; // the difference pane, when shown
     this.up = 'y';
     this.doubleSided = false;
     this.material = { override: false, diffuse: [0.8, 0.55, 0.35], specular: [0.5, 0.5, 0.5] };
@@ -157,6 +174,7 @@ export class Viewer {
     this.normalMaps = createNormalMapTexture(this.panes[0].renderer);
     this.shaders = loadDPShaders().catch((e) => { this.fail(`the shaders failed to load: ${e.message}`); });
     this._makeControls();
+    this._listenForDoubleTap();
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
@@ -184,6 +202,32 @@ export class Viewer {
     this.controls.addEventListener('end', () => this.hooks.onCameraEnd?.());
   }
 
+  // A double tap (two short touches close in time and place; touch sends no dblclick) or
+  // a double click re-frames the model.
+  _listenForDoubleTap() {
+    const el = this.container;
+    let down = null, lastTap = null;
+    el.addEventListener('pointerdown', (e) => {
+      if (!e.isPrimary) {
+        // a second finger: a pinch or a pan, not a tap
+        if (down) down.multi = true;
+        lastTap = null;
+      } else down = e.pointerType === 'touch' ? { x: e.clientX, y: e.clientY, t: e.timeStamp, id: e.pointerId, multi: false } : null;
+    });
+    el.addEventListener('pointerup', (e) => {
+      const d = down;
+      if (!d || e.pointerId !== d.id) return;
+      down = null;
+      const tap = !d.multi && e.timeStamp - d.t < DOUBLE_TAP.ms && Math.hypot(e.clientX - d.x, e.clientY - d.y) < DOUBLE_TAP.px;
+      if (!tap) { lastTap = null; return; }
+      if (lastTap && e.timeStamp - lastTap.t < DOUBLE_TAP.ms && Math.hypot(e.clientX - lastTap.x, e.clientY - lastTap.y) < 2 * DOUBLE_TAP.px) {
+        lastTap = null;
+        this.frameScene();
+      } else lastTap = { x: e.clientX, y: e.clientY, t: e.timeStamp };
+    });
+    el.addEventListener('dblclick', () => this.frameScene());
+  }
+
   _pane(name) {
     return this.panes.find((p) => p.name === name);
   }
@@ -195,11 +239,16 @@ export class Viewer {
   resize() {
     if (!this.ok) return;
     const rect = this.container.getBoundingClientRect();
-    const n = this.split ? 2 : 1;
-    const w = Math.floor(rect.width / n), h = Math.floor(rect.height);
+    const n = (this.split ? 2 : 1) + (this.difference ? 1 : 0);
+    // side by side, or stacked where app.css stacks them (a phone held upright)
+    const stacked = getComputedStyle(this.container).flexDirection === 'column';
+    const w = stacked ? rect.width : rect.width / n, h = stacked ? rect.height / n : rect.height;
+    const ratio = canvasPixelRatio(devicePixelRatio, w, h, n);
+    this.pixelRatio = ratio;
     let changed = false;
-    for (const p of this._visiblePanes()) changed = p.setSize(w, h) || changed;
-    this.camera.aspect = Math.max(1, w) / Math.max(1, h);
+    for (const p of this._visiblePanes()) changed = p.setSize(Math.floor(w) * ratio, Math.floor(h) * ratio) || changed;
+    if (this.difference) this.difference.size = [Math.floor(w), Math.floor(h)];
+    this.camera.aspect = Math.max(1, Math.floor(w)) / Math.max(1, Math.floor(h));
     this.camera.updateProjectionMatrix();
     if (changed) this.requestDraw();
   }
@@ -247,6 +296,97 @@ export class Viewer {
     this._updateLabels();
     this.resize();
     this.requestDraw();
+  }
+
+  /**
+   * The difference pane beside the others: the per-pixel error of the main pane's mode
+   * against the reference mesh, as a heat map (image_error.js: RMS over RGB, 0 black to
+   * 32 of 255 and more pale yellow) with the PSNR over the union of the silhouettes, as
+   * `diffpoints compare` measures it. Recomputed once the view has settled.
+   */
+  setDifference(on) {
+    if (!!on === !!this.difference) return;
+    if (on) {
+      const el = document.createElement('div');
+      el.className = 'pane pane-difference';
+      const canvas = document.createElement('canvas');
+      const label = document.createElement('div');
+      label.className = 'pane-label';
+      const note = document.createElement('div');
+      note.className = 'pane-note';
+      note.hidden = true;
+      el.append(canvas, label, note);
+      this.container.append(el);
+      this.difference = { el, canvas, label, note, size: [1, 1], key: null, busy: false, pending: false, again: false, timer: null, last: null };
+      this.container.classList.add('difference');
+    } else {
+      clearTimeout(this.difference.timer);
+      this.difference.el.remove();
+      this.difference = null;
+      this.container.classList.remove('difference');
+    }
+    this.resize();
+    this.requestDraw();
+  }
+
+  _scheduleDifference() {
+    const d = this.difference;
+    if (!d) return;
+    clearTimeout(d.timer);
+    d.pending = true;
+    d.timer = setTimeout(() => {
+      if (d.busy) return void (d.again = true); // after this one
+      this._updateDifference(d).finally(() => {
+        d.pending = false;
+        if (d.again) {
+          d.again = false;
+          this._scheduleDifference();
+        }
+      });
+    }, 150);
+  }
+
+  async _updateDifference(d) {
+    const sc = this.scene;
+    if (d !== this.difference) return;
+    const [w, h] = d.size;
+    const cam = [...this.camera.matrixWorld.elements, this.camera.aspect].map((x) => x.toFixed(6)).join(',');
+    const key = `${this.mode}|${this.doubleSided}|${this.rigVersion}|${sc?.id}|${sc?.meshId}|${sc?.complete}|${w}x${h}|${cam}`;
+    if (key === d.key) return;
+    const show = (note, label = '') => {
+      d.note.textContent = note;
+      d.note.hidden = !note;
+      d.label.textContent = label;
+    };
+    if (!sc?.complete) return show('difference: waits for the whole scene…');
+    if (!sc.reference) return show('difference: this scene came without its source model — open the model file to compare with it');
+    d.busy = true;
+    try {
+      const { canvas } = await this.renderImage({ width: w, height: h, modes: [this.mode, 'reference'] });
+      if (d !== this.difference) return;
+      const px = canvas.getContext('2d').getImageData(0, 0, 2 * w, h);
+      const half = (k) => {
+        const data = new Uint8ClampedArray(4 * w * h);
+        for (let y = 0; y < h; y++) data.set(px.data.subarray(4 * (y * 2 * w + k * w), 4 * (y * 2 * w + k * w + w)), 4 * y * w);
+        return { width: w, height: h, data };
+      };
+      const r = pixelError(half(0), half(1), BACKGROUND);
+      const heat = new ImageData(w, h);
+      for (let p = 0; p < w * h; p++) {
+        const c = Number.isNaN(r.error[p]) ? BACKGROUND : heatColor(r.error[p]);
+        heat.data.set([c[0], c[1], c[2], 255], 4 * p);
+      }
+      d.canvas.width = w;
+      d.canvas.height = h;
+      d.canvas.getContext('2d').putImageData(heat, 0, 0);
+      d.key = key;
+      d.last = { mode: this.mode, psnr: r.psnr, mse: r.mse, union: r.union, width: w, height: h };
+      show('', `|${MODE_LABELS[this.mode] ?? this.mode} − reference|: PSNR ${Number.isFinite(r.psnr) ? `${r.psnr.toFixed(2)} dB` : '∞ (identical)'}`);
+    } catch (e) {
+      show(`difference: ${e.message}`);
+    } finally {
+      d.busy = false;
+    }
   }
 
   setUp(up) {
@@ -313,20 +453,40 @@ export class Viewer {
     this.requestDraw();
   }
 
+  /** Camera distance, in bounding-sphere radii, at which the sphere fits the pane's height and width. */
+  _fitDistance() {
+    const half = (DEFAULT_FOV / 2) * Math.PI / 180;
+    const hHalf = Math.atan(Math.tan(half) * Math.min(1, this.camera.aspect));
+    return 1 / Math.sin(Math.min(half, hHalf));
+  }
+
   /** The default view of render_page.js (view.js): az 30, el 20, the bounding sphere fitting the pane. */
   resetCamera(view = null) {
     const sc = this.scene;
     const min = sc ? sc.header.bboxMin : [-1, -1, -1], max = sc ? sc.header.bboxMax : [1, 1, 1];
-    if (!view) {
-      // fit the bounding sphere in the width too where the pane is narrower than tall
-      const half = (DEFAULT_FOV / 2) * Math.PI / 180;
-      const hHalf = Math.atan(Math.tan(half) * Math.min(1, this.camera.aspect));
-      view = { ...DEFAULT_VIEW, dist: 1 / Math.sin(Math.min(half, hHalf)) };
-    }
+    view ??= { ...DEFAULT_VIEW, dist: this._fitDistance() };
     const cam = makeCamera(min, max, view, this.camera.aspect, this.up);
     this.camera.position.copy(cam.position);
     this.controls.target.fromArray(cam.userData.center);
     this.camera.lookAt(this.controls.target);
+    this.controls.update();
+    this.requestDraw();
+  }
+
+  /**
+   * Re-frames the model (a double tap or double click): the orbit target back at the
+   * centre of its bounding sphere and the sphere fitting the pane, seen from where the
+   * camera looks now.
+   */
+  frameScene() {
+    const sc = this.scene;
+    const center = new THREE.Vector3(...(sc ? sc.center : [0, 0, 0]));
+    const dir = this.camera.position.clone().sub(this.controls.target);
+    if (dir.lengthSq() === 0) dir.set(0, 0, 1);
+    dir.setLength(this._fitDistance() * (sc ? sc.radius : 1));
+    this.controls.target.copy(center);
+    this.camera.position.copy(center).add(dir);
+    this.camera.lookAt(center);
     this.controls.update();
     this.requestDraw();
   }
@@ -523,16 +683,22 @@ export class Viewer {
     this._draw();
   }
 
+  // near and far planes that hold the bounding sphere
+  _clipPlanes(camera) {
+    const sc = this.scene;
+    if (sc) {
+      const dc = camera.position.distanceTo(new THREE.Vector3(...sc.center));
+      camera.near = Math.max(dc - 1.5 * sc.radius, 1e-3 * dc, 1e-6 * sc.radius);
+      camera.far = dc + 1.5 * sc.radius;
+      camera.updateProjectionMatrix();
+    }
+    camera.updateMatrixWorld();
+  }
+
   _draw() {
     const f = this.frame;
     const sc = this.scene;
-    if (sc) {
-      const dc = this.camera.position.distanceTo(new THREE.Vector3(...sc.center));
-      this.camera.near = Math.max(dc - 1.5 * sc.radius, 1e-3 * dc, 1e-6 * sc.radius);
-      this.camera.far = dc + 1.5 * sc.radius;
-      this.camera.updateProjectionMatrix();
-    }
-    this.camera.updateMatrixWorld();
+    this._clipPlanes(this.camera);
     f.t0 = performance.now();
     const fences = [];
     const drawn = [];
@@ -560,6 +726,7 @@ export class Viewer {
     const finish = () => {
       f.inFlight = false;
       f.ms = performance.now() - f.t0;
+      this._scheduleDifference();
       this.hooks.onStats?.(this.stats());
       if (f.dirty) this._schedule();
       else this._emitIdle();
@@ -581,7 +748,8 @@ export class Viewer {
   /** Nothing waiting to be drawn, nothing being prepared, the last frame finished. */
   get idle() {
     const f = this.frame;
-    return !f.dirty && !f.scheduled && !f.preparing && !f.inFlight && this._visiblePanes().every((p) => !p.building);
+    const d = this.difference;
+    return !f.dirty && !f.scheduled && !f.preparing && !f.inFlight && this._visiblePanes().every((p) => !p.building) && !(d && (d.pending || d.busy));
   }
 
   stats() {
@@ -589,8 +757,75 @@ export class Viewer {
     return {
       mode: this.mode, split: this.split, baseline: this.baseline,
       dps: sc ? sc.loaded : 0, dpCount: sc ? sc.header.dpCount : 0, complete: sc ? sc.complete : false,
-      panes: f.last?.drawn ?? [], frameMs: f.ms, draws: f.draws,
+      panes: f.last?.drawn ?? [], frameMs: f.ms, draws: f.draws, difference: this.difference?.last ?? null,
     };
+  }
+
+  /**
+   * Renders the view off-screen at any size: each pane of `panes` ('visible' or 'main')
+   * at width×height pixels (the camera's aspect follows), in tiles of at most `maxTile`
+   * pixels a side and never more than the GPU's render-buffer, texture and viewport
+   * limits, each tile a view offset of the full frustum (so the tiles join exactly).
+   * Resolves { canvas (2D, panes side by side), tiles, tile }. The panes' canvases serve
+   * as the tiles' drawing buffers and are given back, redrawn, before anything is shown.
+   */
+  async renderImage({ width, height, panes = 'visible', modes = null, maxTile = 4096 }) {
+    if (!this.ok) throw new Error(this.error);
+    // modes: those modes side by side, all drawn by the main pane's renderer
+    const main = this._pane('main');
+    const jobs = modes ? modes.map((mode) => ({ pane: main, mode }))
+      : (panes === 'main' ? [main] : this._visiblePanes()).map((p) => ({ pane: p, mode: this._paneMode(p) }));
+    const list = [...new Set(jobs.map((j) => j.pane))];
+    const gl = main.gl;
+    const limit = Math.min(gl.getParameter(gl.MAX_RENDERBUFFER_SIZE), gl.getParameter(gl.MAX_TEXTURE_SIZE), ...gl.getParameter(gl.MAX_VIEWPORT_DIMS));
+    const tile = Math.max(16, Math.min(maxTile, limit));
+    const tw = Math.min(tile, width), th = Math.min(tile, height);
+    // every tile is tw×th (the last ones reach past the image's edge), so one drawable a pane serves them all
+    const drawables = [];
+    for (const { pane: p, mode } of jobs) {
+      const d = await this._buildDrawable({ ...p, width: tw, height: th, renderer: p.renderer }, mode);
+      if (!d.draw) {
+        for (const x of drawables) x.dispose?.();
+        throw new Error(d.note || `${MODE_LABELS[mode] ?? mode}: nothing to draw yet`);
+      }
+      drawables.push(d);
+    }
+    const out = document.createElement('canvas');
+    out.width = width * jobs.length;
+    out.height = height;
+    const ctx = out.getContext('2d');
+    const camera = this.camera.clone();
+    camera.aspect = width / height;
+    this._clipPlanes(camera);
+    let tiles = 0;
+    try {
+      jobs.forEach(({ pane: p }, k) => {
+        const r = p.renderer;
+        r.setSize(tw, th, false);
+        if (p.gl.drawingBufferWidth !== tw || p.gl.drawingBufferHeight !== th) {
+          throw new Error(`the browser gave a ${p.gl.drawingBufferWidth}×${p.gl.drawingBufferHeight} drawing buffer for a ${tw}×${th} tile`);
+        }
+        r.setRenderTarget(null);
+        r.setClearColor(this.background, 1);
+        for (let y = 0; y < height; y += th) {
+          for (let x = 0; x < width; x += tw) {
+            camera.setViewOffset(width, height, x, y, tw, th);
+            drawables[k].draw(r, camera);
+            ctx.drawImage(p.canvas, 0, 0, Math.min(tw, width - x), Math.min(th, height - y), k * width + x, y, Math.min(tw, width - x), Math.min(th, height - y));
+            tiles++;
+          }
+        }
+      });
+    } finally {
+      for (const d of drawables) d.dispose?.();
+      for (const p of list) {
+        p.renderer.setSize(p.width, p.height, false);
+        if (p.drawable?.draw) p.drawable.draw(p.renderer, this.camera);
+        else p.renderer.clear(true, true, false);
+      }
+      this.requestDraw();
+    }
+    return { canvas: out, tiles, tile: [tw, th] };
   }
 
   /** A canvas holding what the visible panes show, side by side. */
