@@ -44,6 +44,10 @@ async function writeAll(fh, chunk) {
   }
 }
 
+// A new .part file's path: named by this process, so another process never takes it for
+// a stray (inProgressElsewhere below).
+const partFile = (incoming) => path.join(incoming, `${process.pid}-${randomBytes(8).toString('hex')}.part`);
+
 // Whether a .part file may belong to an upload still in progress: one named by another
 // process that is alive. Anything else in .incoming is a leftover.
 function inProgressElsewhere(name) {
@@ -89,7 +93,7 @@ class Spool {
 
   async spill() {
     if (this.temp) return;
-    this.temp = path.join(this.incoming, `${process.pid}-${randomBytes(8).toString('hex')}.part`);
+    this.temp = partFile(this.incoming);
     this.fh = await open(this.temp, 'wx', 0o644);
     for (const chunk of this.chunks) await writeAll(this.fh, chunk);
     this.chunks = [];
@@ -219,7 +223,7 @@ export class LocalSceneStore {
   // way as a scene (.incoming, fsync, link, which refuses to replace).
   async putThumbnail(id, bytes) {
     const file = this.fileOf(id).replace(/\.dp$/, '.png');
-    const temp = path.join(this.dir, INCOMING, `${randomUUID()}.part`);
+    const temp = partFile(path.join(this.dir, INCOMING));
     try {
       await writeFile(temp, bytes, { flag: 'wx', flush: true });
       const created = await link(temp, file).then(() => true, (e) => {

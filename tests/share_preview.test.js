@@ -1,13 +1,11 @@
 // Shared links that unfurl (server/share_routes.js): a scene's thumbnail is checked as a
 // real 1200×630 PNG of capped size before it is stored under the scene's id — in the local
-// directory store and in the S3 store (against a small fake S3 here) — and GET /?scene=<id>
+// directory store and in the S3 store (against moto's S3 server, tests/server_moto.js) — and GET /?scene=<id>
 // answers the app's page with Open Graph and Twitter card tags: the title with the DP
 // count, og:image at /scenes/<id>.png once there is a thumbnail, none before.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { createHash } from 'node:crypto';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
-import http from 'node:http';
 import os from 'node:os';
 import path from 'node:path';
 import { deflateSync } from 'node:zlib';
@@ -18,6 +16,7 @@ import { MAX_THUMBNAIL_BYTES } from '../server/scene_thumbnail.js';
 import { crc32 } from '../web/render/dp_decoder.js';
 import { readChunks } from '../web/app/png_chunks.js';
 import { dpHeader, root } from './app_helpers.js';
+import { startMoto } from './server_moto.js';
 
 const SCENE = readFileSync(path.join(root, 'tests', 'vectors', 'teapot_grid3_packed.dp'));
 const fmt = (n) => Number(n).toLocaleString('en-US');
@@ -29,40 +28,17 @@ function png(width, height, seed = 1) {
 }
 const THUMB = png(1200, 630);
 
-// a minimal S3: PUT (If-None-Match: *, Content-MD5), GET, HEAD; path-style bucket/key
-const objects = new Map();
-function fakeS3(req, res) {
-  const key = decodeURIComponent(new URL(req.url, 'http://x').pathname.slice(1));
-  const parts = [];
-  req.on('data', (c) => parts.push(c));
-  req.on('end', () => {
-    const body = Buffer.concat(parts), object = objects.get(key);
-    const error = (code, status) => res.writeHead(status, { 'Content-Type': 'application/xml' }).end(`<?xml version="1.0"?><Error><Code>${code}</Code></Error>`);
-    if (req.method === 'PUT') {
-      if (req.headers['content-md5'] !== createHash('md5').update(body).digest('base64')) return error('BadDigest', 400);
-      if (req.headers['if-none-match'] === '*' && object) return error('PreconditionFailed', 412);
-      objects.set(key, body);
-      return res.writeHead(200, { ETag: '"x"' }).end();
-    }
-    if (!object) return req.method === 'HEAD' ? res.writeHead(404).end() : error('NoSuchKey', 404);
-    const m = /^bytes=(\d+)-(\d+)$/.exec(req.headers.range ?? '');
-    if (req.method === 'HEAD' || !m) return res.writeHead(200, { 'Content-Length': object.length }).end(req.method === 'HEAD' ? undefined : object);
-    const [start, end] = [Number(m[1]), Math.min(Number(m[2]), object.length - 1)];
-    res.writeHead(206, { 'Content-Range': `bytes ${start}-${end}/${object.length}`, 'Content-Length': end - start + 1 }).end(object.subarray(start, end + 1));
-  });
-}
-
 const servers = [];
-let dir, s3;
+let dir, moto;
 const listen = (srv) => new Promise((resolve) => srv.listen(0, '127.0.0.1', () => resolve(`http://127.0.0.1:${srv.address().port}`)));
 
 before(async () => {
   dir = mkdtempSync(path.join(os.tmpdir(), 'diffpoints-share-'));
-  s3 = http.createServer(fakeS3);
-  const s3url = await listen(s3);
+  moto = await startMoto();
+  await moto.createBucket('dp-scenes');
   const stores = {
     local: await openSceneStore(dir),
-    s3: await openSceneStore('s3://dp-scenes/shared', { env: { AWS_ENDPOINT_URL_S3: s3url, AWS_REGION: 'us-east-1', AWS_ACCESS_KEY_ID: 't', AWS_SECRET_ACCESS_KEY: 't' } }),
+    s3: await openSceneStore('s3://dp-scenes/shared', { env: moto.env }),
   };
   for (const [name, store] of Object.entries(stores)) {
     const srv = createAppServer({ store });
@@ -72,7 +48,7 @@ before(async () => {
 
 after(async () => {
   for (const { srv } of servers) srv.close();
-  s3?.close();
+  moto?.close();
   rmSync(dir, { recursive: true, force: true });
 });
 
