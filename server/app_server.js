@@ -73,7 +73,7 @@ export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPL
     // Origin-form only (RFC 9112 §3.2.1): an absolute URL or `*` names nothing here.
     if (!req.url.startsWith('/')) return sendText(res, 400, 'bad request target\n');
     const pathname = req.url.split('?', 1)[0];
-    if (await routeShare(req, res, store, pathname, req.url.slice(pathname.length))) return;
+    if (await routeShare(req, res, store, uploads, pathname, req.url.slice(pathname.length))) return;
     const read = req.method === 'GET' || req.method === 'HEAD';
     if (pathname === '/api/scenes') {
       if (req.method !== 'POST') return sendJson(res, 405, { error: 'use POST' }, { Allow: 'POST' });

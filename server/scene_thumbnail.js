@@ -9,6 +9,8 @@
 import { inflateSync } from 'node:zlib';
 import { PNGFormatError, imageHeader, readChunks } from '../web/app/png_chunks.js';
 import { sendJson, sendText } from './respond.js';
+import { refuse } from './scene_upload.js';
+import { UploadRefusal, uploadBody } from './upload_body.js';
 
 export const THUMBNAIL_WIDTH = 1200;
 export const THUMBNAIL_HEIGHT = 630;
@@ -52,24 +54,29 @@ export function checkThumbnail(bytes) {
   if (pixels.length !== expected) throw new PNGFormatError(`the image data holds ${pixels.length} bytes, a ${h.width}×${h.height} image needs ${expected}`);
 }
 
-export async function uploadThumbnail(req, res, store, id) {
-  const refuse = (status, error) => sendJson(res, status, { error }, { Connection: 'close' });
+/** limits: the server's upload limits (server/upload_body.js), with a thumbnail's own size cap. */
+export async function uploadThumbnail(req, res, store, id, limits) {
+  const no = (status, error, headers) => refuse(req, res, status, error, headers, MAX_THUMBNAIL_BYTES);
   const type = String(req.headers['content-type'] ?? '').split(';')[0].trim().toLowerCase();
-  if (type !== 'image/png') return refuse(415, `a thumbnail is sent as image/png, not '${type || 'nothing'}'`);
-  if (Number(req.headers['content-length']) > MAX_THUMBNAIL_BYTES) return refuse(413, `the thumbnail exceeds the limit of ${MAX_THUMBNAIL_BYTES} bytes`);
+  if (type !== 'image/png') return no(415, `a thumbnail is sent as image/png, not '${type || 'nothing'}'`);
+  if (Number(req.headers['content-length']) > MAX_THUMBNAIL_BYTES) return no(413, `the thumbnail exceeds the limit of ${MAX_THUMBNAIL_BYTES} bytes`);
   const parts = [];
-  let size = 0;
-  for await (const chunk of req.iterator({ destroyOnReturn: false })) {
-    size += chunk.length;
-    if (size > MAX_THUMBNAIL_BYTES) return refuse(413, `the thumbnail exceeds the limit of ${MAX_THUMBNAIL_BYTES} bytes`);
-    parts.push(chunk);
+  const held = { bytes: 0 };
+  try {
+    for await (const chunk of uploadBody(req, { ...limits, maxBytes: MAX_THUMBNAIL_BYTES }, held)) parts.push(chunk);
+  } catch (e) {
+    if (req.destroyed && !req.complete) return; // the client went away: nobody to answer
+    if (e instanceof UploadRefusal) return no(e.status, e.status === 413 ? `the thumbnail exceeds the limit of ${MAX_THUMBNAIL_BYTES} bytes` : e.message, e.headers);
+    throw e;
+  } finally {
+    limits.budget.give(held.bytes);
   }
   const bytes = Buffer.concat(parts);
   if (!(await store.stat(id))) return sendJson(res, 404, { error: 'no such scene' });
   try {
     checkThumbnail(bytes);
   } catch (e) {
-    if (e instanceof PNGFormatError) return refuse(400, e.message);
+    if (e instanceof PNGFormatError) return no(400, e.message);
     throw e;
   }
   const { created } = await store.putThumbnail(id, bytes);

@@ -10,13 +10,13 @@ import { sharePage } from './share_page.js';
 const UPLOAD = /^\/api\/scenes\/([0-9a-f]{64})\/thumbnail$/;
 const IMAGE = /^\/scenes\/([0-9a-f]{64})\.png$/;
 
-export async function routeShare(req, res, store, pathname, search) {
+export async function routeShare(req, res, store, uploads, pathname, search) {
   const read = req.method === 'GET' || req.method === 'HEAD';
   let m = UPLOAD.exec(pathname);
   if (m) {
     if (req.method !== 'PUT') sendJson(res, 405, { error: 'use PUT' }, { Allow: 'PUT' });
     else if (!store) sendJson(res, 503, { error: 'this server has no scene store' });
-    else await uploadThumbnail(req, res, store, m[1]);
+    else await uploadThumbnail(req, res, store, m[1], uploads);
     return true;
   }
   if ((m = IMAGE.exec(pathname))) {
