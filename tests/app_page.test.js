@@ -67,6 +67,9 @@ test('a malformed scene id and a malformed view are reported', async () => {
   const { page } = await openPage(browser, `${srv.base}?scene=../../etc#cam=1,2`);
   await page.waitForSelector('#viewport-message.error', { timeout: 30000 });
   assert.match(await page.textContent('#viewport-message'), /no valid scene/);
+  const message = await page.textContent('#message');
+  assert.match(message, /bad \?scene= parameter/);
+  assert.match(message, /ignored malformed link parameters: cam$/);
   await page.close();
 });
 

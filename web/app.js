@@ -435,14 +435,15 @@ if (!viewer.ok) {
   } catch (e) {
     showMessage(e.message, true);
   }
-  if (hashState.ignored.length) showMessage(`ignored malformed link parameters: ${hashState.ignored.join(', ')}`, true);
+  const linkWarning = hashState.ignored.length ? `ignored malformed link parameters: ${hashState.ignored.join(', ')}` : '';
+  if (linkWarning) showMessage(linkWarning, true);
   panel.refresh();
   updateBuildable();
   const id = sceneIdFrom(location.search);
   showViewportMessage('loading the scene…');
   if (id === '') {
     showViewportMessage('this link names no valid scene (?scene=<id>)', true);
-    showMessage('bad ?scene= parameter', true);
+    showMessage(['bad ?scene= parameter', linkWarning].filter(Boolean).join('; '), true);
   } else if (id) {
     streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id });
   } else {
