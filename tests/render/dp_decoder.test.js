@@ -2,12 +2,12 @@
 // encoding against the core's own decode, and refusal of corrupt or truncated files.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { DPDecoder, DPFormatError, decodeDP, concatChunks } from '../../web/render/dp_decoder.js';
 import { encodeDP, resealDP } from '../../web/render/dp_encoder.js';
 import { sphereDPs, torusDPs } from '../../web/render/analytic.js';
-import { run, root, models, tempDir } from '../cli_helpers.js';
+import { run, models, tempDir } from '../cli_helpers.js';
 
 function sampleFile(chunkSize = 100) {
   const { dps, meta } = torusDPs({ nu: 12, nv: 25 }); // 300 DPs
@@ -133,21 +133,16 @@ test('random corruption never reads out of bounds: the decoder succeeds or throw
   }
 });
 
-const core = path.join(root, 'build', 'wasm', 'dpcore_node.cjs');
-
-test('the core\'s files: packed and raw decode alike, and packed matches `diffpoints inspect`', { skip: !existsSync(core) && 'the WebAssembly core is not built' }, (t) => {
+// The core writes these files, so a core that drifts from docs/FORMAT.md fails here.
+test('the core\'s files: packed and raw decode alike, and packed matches `diffpoints inspect`', () => {
   const dir = tempDir();
   const model = path.join(models, 'suzanne.obj');
   const packed = path.join(dir, 'p.dp'), raw = path.join(dir, 'r.dp');
-  assert.equal(run(['build', model, '--no-simplify', '-o', packed]).code, 0);
-  assert.equal(run(['build', model, '--no-simplify', '--raw', '-o', raw]).code, 0);
-  const pb = readFileSync(packed);
-  const m = pb.readUInt32LE(56);
-  if (pb.readUInt32LE(60) === 64 + 6 * m) {
-    t.skip('build/wasm predates the checksummed format of docs/FORMAT.md: rebuild the core');
-    return;
+  for (const [args, file] of [[[], packed], [['--raw'], raw]]) {
+    const r = run(['build', model, '--no-simplify', ...args, '-o', file]);
+    assert.equal(r.code, 0, r.stderr);
   }
-  const P = decodeDP(pb), R = decodeDP(readFileSync(raw));
+  const P = decodeDP(readFileSync(packed)), R = decodeDP(readFileSync(raw));
   assert.equal(P.header.encodingName, 'packed');
   assert.equal(R.header.encodingName, 'raw');
   assert.equal(P.dps.count, R.dps.count);

@@ -3,15 +3,13 @@
 // normal map against eq. 11 per pixel, deferred against forward shading; and the CLI.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { renderJobs, startStaticServer, openRenderPage, renderInPage } from '../../cli/render.js';
 import { compareImages } from '../../cli/compare.js';
 import { run, tempDir } from '../cli_helpers.js';
 
 const W = 320, H = 240;
-const haveChromium = existsSync(process.env.CHROMIUM_PATH || '/usr/bin/chromium');
-const skip = !haveChromium && 'Chromium is not installed';
 let res = {};
 
 const jobs = {
@@ -32,7 +30,6 @@ const jobs = {
 };
 
 before(async () => {
-  if (skip) return;
   const names = Object.keys(jobs);
   const out = await renderJobs(names.map((n) => ({ width: W, height: H, frames: 1, ...jobs[n] })));
   names.forEach((n, i) => { res[n] = { width: W, height: H, data: out[i].rgba, stats: out[i].stats, ms: out[i].medianFrameMs }; });
@@ -40,7 +37,7 @@ before(async () => {
 
 const cmp = (a, b) => compareImages(res[a], res[b]);
 
-test('DP sphere against the analytic sphere: PSNR, and no holes', { skip }, () => {
+test('DP sphere against the analytic sphere: PSNR, and no holes', () => {
   const r = cmp('sphereDP', 'sphereRef');
   assert.equal(r.holes, 0);
   assert.ok(r.psnr > 27, `PSNR ${r.psnr}`); // measured 29.9 dB
@@ -51,26 +48,26 @@ test('DP sphere against the analytic sphere: PSNR, and no holes', { skip }, () =
   assert.ok(n.psnr > 22 && n.extra > r.extra, `PSNR ${n.psnr}`); // measured 23.5 dB
 });
 
-test('at equal primitive count DPs beat the elliptical splats by more than 3 dB', { skip }, () => {
+test('at equal primitive count DPs beat the elliptical splats by more than 3 dB', () => {
   const sphere = cmp('sphereDP', 'sphereRef').psnr - cmp('sphereEP', 'sphereRef').psnr;
   const torus = cmp('torusDP', 'torusRef').psnr - cmp('torusEP', 'torusRef').psnr;
   assert.ok(sphere > 3, `sphere: DP − EP = ${sphere} dB`); // measured 6.8
   assert.ok(torus > 3, `torus: DP − EP = ${torus} dB`); // measured 11.3
 });
 
-test('the normal maps shade like eq. 11 evaluated per pixel (dp vs dp-exact)', { skip }, () => {
+test('the normal maps shade like eq. 11 evaluated per pixel (dp vs dp-exact)', () => {
   const r = cmp('sphereDP', 'sphereExact');
   assert.equal(r.holes + r.extra, 0);
   assert.ok(r.psnr > 40, `PSNR ${r.psnr}`);
 });
 
-test('deferred shading reproduces forward shading (z-buffer selection, tent 0)', { skip }, () => {
+test('deferred shading reproduces forward shading (z-buffer selection, tent 0)', () => {
   const r = cmp('sphereDeferredZ', 'sphereForward');
   assert.equal(r.holes + r.extra, 0);
   assert.ok(r.psnr > 40, `PSNR ${r.psnr}`);
 });
 
-test('splats cover the torus without holes; every mode draws the same silhouette region', { skip }, () => {
+test('splats cover the torus without holes; every mode draws the same silhouette region', () => {
   for (const m of ['torusSP', 'torusRP', 'torusEP', 'torusDP', 'torusWire', 'torusRho']) {
     const r = cmp(m, 'torusRef');
     assert.equal(r.interiorHoles, 0, m);
@@ -78,7 +75,7 @@ test('splats cover the torus without holes; every mode draws the same silhouette
   }
 });
 
-test('CLI: render writes a PNG, compare reads two and reports JSON', { skip }, () => {
+test('CLI: render writes a PNG, compare reads two and reports JSON', () => {
   const dir = tempDir();
   const a = path.join(dir, 'a.png'), b = path.join(dir, 'b.png');
   let r = run(['render', 'sphere:300', '-o', a, '--size', '96x72', '--frames', '1', '--json']);
@@ -101,7 +98,7 @@ test('CLI: render writes a PNG, compare reads two and reports JSON', { skip }, (
 // in the highlight, no blue anywhere; swapping the two colours moves the specular term from
 // the red channel to the green one unchanged (the analytic scenes' ks is grey). And the
 // default rig written out with one colour a light (the older form) draws the same pixels.
-test('each light has its own diffuse and specular colour, in every mode', { skip }, async (t) => {
+test('each light has its own diffuse and specular colour, in every mode', async (t) => {
   const server = await startStaticServer();
   const { browser, page, errors } = await openRenderPage(server.url);
   try {
