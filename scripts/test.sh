@@ -10,6 +10,8 @@ cmake -S wasm -B build/native-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -D
 cmake --build build/native-asan --target dpcore_tests
 build/native-asan/dpcore_tests --gtest_brief=1 --gtest_filter='DpFile*:DpCodec*:MeshReader*:PatchReader*'
 echo "== node tests (WebAssembly core, CLI, server)"
-node --test --test-concurrency=1 tests/
+# The files by glob, not the directory: node 22 takes a directory for a module to run.
+shopt -s globstar
+node --test --test-concurrency=1 tests/**/*.test.js
 echo "== screenshot tests (Playwright on SwiftShader; baselines in tests/screenshots/__snapshots__)"
 npx --no-install playwright test --reporter=list
