@@ -9,21 +9,40 @@ mkdir -p "$BUILD"
 log() { printf '\033[1m[setup]\033[0m %s\n' "$*"; }
 
 APT_PACKAGES=(cmake ninja-build g++ googletest libgtest-dev libeigen3-dev libnanoflann-dev
-  libfast-float-dev nlohmann-json3-dev emscripten dpkg-dev chromium nodejs npm)
+  libfast-float-dev nlohmann-json3-dev emscripten dpkg-dev chromium)
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# nodejs/npm may come from another source (nodesource); accept any working node >= 18.
-if command -v node >/dev/null && command -v npm >/dev/null; then
-  missing=("${missing[@]/nodejs}"); missing=("${missing[@]/npm}")
-fi
-read -ra missing <<<"${missing[*]}"
 if ((${#missing[@]})); then
   log "apt-get install ${missing[*]}"
   apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
 fi
+
+# Node >= 22: package.json asks for 20, the AWS SDK will need 22, and Debian 12's nodejs is
+# 18.20. An older node (or none) gets the npm registry's node-linux-<arch> binary in
+# build/node; scripts/node_path.sh puts it first on PATH for the scripts. The machine's npm
+# (any node that can run it) fetches it, and then runs under it.
+NODE_MAJOR=22
+source scripts/node_path.sh
+node_major() { node -p 'process.versions.node.split(".")[0]' 2>/dev/null || echo 0; }
+if (($(node_major) < NODE_MAJOR)); then
+  if ! command -v npm >/dev/null; then
+    log "apt-get install nodejs npm (to fetch node $NODE_MAJOR)"
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq nodejs npm
+  fi
+  case $(uname -m) in x86_64) arch=x64 ;; aarch64) arch=arm64 ;; *) arch=$(uname -m) ;; esac
+  log "node $(node --version 2>/dev/null || echo '(none)') is older than $NODE_MAJOR: installing node-linux-$arch@$NODE_MAJOR into build/node"
+  rm -rf "$BUILD/node-pkg"
+  npm install --prefix "$BUILD/node-pkg" --no-save --no-package-lock --no-audit --no-fund "node-linux-$arch@$NODE_MAJOR"
+  mkdir -p "$BUILD/node/bin"
+  ln -sfn "$BUILD/node-pkg/node_modules/node-linux-$arch/bin/node" "$BUILD/node/bin/node"
+  source scripts/node_path.sh
+  (($(node_major) >= NODE_MAJOR)) || { echo "[setup] node $NODE_MAJOR did not install: $(node --version 2>&1)" >&2; exit 1; }
+fi
+log "node $(node --version) ($(command -v node))"
 
 # OpenMesh sources (BSD-3; never committed): wasm/CMakeLists.txt compiles its Core
 # statically into both builds, so its readers register (OM_STATIC_BUILD).

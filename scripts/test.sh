@@ -3,6 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+source scripts/node_path.sh
 echo "== native unit tests (ctest)"
 ctest --test-dir build/native --output-on-failure -j2
 echo "== decoders and readers under AddressSanitizer + UBSan"
