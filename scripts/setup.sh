@@ -49,11 +49,21 @@ log "node $(node --version) ($(command -v node))"
 OM_SRC=$BUILD/openmesh-src
 if [ ! -f "$OM_SRC/CMakeLists.txt" ]; then
   log "fetching OpenMesh source package"
-  if ! grep -rqs "^Types: deb deb-src\|^Types:.*deb-src\|^deb-src" /etc/apt/sources.list /etc/apt/sources.list.d/; then
-    cat > /etc/apt/sources.list.d/diffpoints-src.sources <<'SRC'
+  # The deb-src twin of the archive this machine already uses for its release's main
+  # component (a mirror stays a mirror), unless one is configured.
+  . /etc/os-release
+  apt_sites() {  # configured sites serving $VERSION_CODENAME/main, for index kind $1
+    apt-get indextargets --no-release-info --format '$(SITE) $(RELEASE) $(COMPONENT)' "Created-By: $1" |
+      awk -v r="$VERSION_CODENAME" '$2 == r && $3 == "main" { print $1 }'
+  }
+  if [ -z "$(apt_sites Sources)" ]; then
+    site=$(apt_sites Packages | sed -n 1p)
+    [ -n "$site" ] || { echo "[setup] no apt source serves $VERSION_CODENAME main: cannot fetch OpenMesh's source" >&2; exit 1; }
+    log "adding deb-src $site $VERSION_CODENAME main"
+    cat > /etc/apt/sources.list.d/diffpoints-src.sources <<SRC
 Types: deb-src
-URIs: http://deb.debian.org/debian
-Suites: bookworm
+URIs: $site
+Suites: $VERSION_CODENAME
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 SRC
