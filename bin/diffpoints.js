@@ -8,27 +8,39 @@ import { compareCommand, compareUsage } from '../cli/compare.js';
 import { UsageError } from '../cli/args.js';
 
 const commands = {
-  build: buildCommand,
-  inspect: inspectCommand,
-  serve: serveCommand,
-  render: renderCommand,
-  compare: compareCommand,
+  build: { run: buildCommand, usage: buildUsage, what: 'builds the DPs of a model (.obj .ply .off .stl .bpt) into a .dp file' },
+  inspect: { run: inspectCommand, usage: inspectUsage, what: 'prints a .dp file\'s header and, with --points, every DP, as JSON lines' },
+  serve: { run: serveCommand, usage: serveUsage, what: 'serves the app and its shared scenes over HTTP' },
+  render: { run: renderCommand, usage: renderUsage, what: 'draws a .dp file, a model or an analytic scene into a PNG (headless Chromium)' },
+  compare: { run: compareCommand, usage: compareUsage, what: 'measures an image against a reference render (PSNR, SSIM, holes)' },
 };
-const usage = ['usage:', `  ${buildUsage}`, `  ${inspectUsage}`, `  ${serveUsage}`, `  ${renderUsage}`, `  ${compareUsage}`].join('\n');
+const usage = ['usage: diffpoints <command> [options]   (diffpoints <command> --help)', '',
+  ...Object.entries(commands).map(([name, c]) => `  ${name.padEnd(8)} ${c.what}`)].join('\n');
+const isHelp = (a) => a === '--help' || a === '-h';
+const firstLine = (e) => (e && e.message ? e.message.split('\n')[0] : String(e));
 
 async function main(argv) {
   const [name, ...rest] = argv;
+  if (isHelp(name) || name === 'help') {
+    const c = commands[rest[0]];
+    process.stdout.write(c ? `usage: ${c.usage}\n${c.what}\n` : `${usage}\n`);
+    return 0;
+  }
   const command = commands[name];
   if (!command) {
     process.stderr.write((name ? `diffpoints: unknown command '${name}'\n` : '') + usage + '\n');
     return 2;
   }
+  const options = rest.includes('--') ? rest.slice(0, rest.indexOf('--')) : rest;
+  if (options.some(isHelp)) {
+    process.stdout.write(`usage: ${command.usage}\n${command.what}\n`);
+    return 0;
+  }
   try {
-    await command(rest);
+    await command.run(rest);
     return 0;
   } catch (e) {
-    const message = e && e.message ? e.message.split('\n')[0] : String(e);
-    process.stderr.write(`diffpoints ${name}: ${message}\n`);
+    process.stderr.write(`diffpoints ${name}: ${firstLine(e)}\n`);
     return e instanceof UsageError || e.code === 'ERR_PARSE_ARGS_UNKNOWN_OPTION' ? 2 : 1;
   }
 }

@@ -1,4 +1,6 @@
-// `diffpoints serve [--host 127.0.0.1] [--port 8080] [--store DIR|s3://bucket/prefix] [--max-upload-mb N]`
+// `diffpoints serve [--host 127.0.0.1] [--port 8080] [--store DIR|s3://bucket/prefix] [--max-upload-mb N] [--json]`
+// Prints where it serves once listening (with --json: { url, host, port, store }, so a
+// script that asked for --port 0 learns the port).
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
@@ -6,7 +8,7 @@ import { createAppServer } from '../server/app_server.js';
 import { openSceneStore } from '../server/scene_store.js';
 import { UsageError, parseNumber } from './args.js';
 
-export const serveUsage = 'diffpoints serve [--host 127.0.0.1] [--port 8080] [--store DIR|s3://bucket/prefix] [--max-upload-mb 64]';
+export const serveUsage = 'diffpoints serve [--host 127.0.0.1] [--port 8080] [--store DIR|s3://bucket/prefix] [--max-upload-mb 64] [--json]';
 
 // Inside the checkout, so `npm start` from any directory finds the same scenes; the
 // store writes its own .gitignore.
@@ -21,6 +23,7 @@ export async function serveCommand(argv) {
       port: { type: 'string', default: '8080' },
       store: { type: 'string', default: DEFAULT_STORE },
       'max-upload-mb': { type: 'string', default: '64' },
+      json: { type: 'boolean', default: false },
     },
   });
   if (positionals.length) throw new UsageError(serveUsage);
@@ -34,7 +37,9 @@ export async function serveCommand(argv) {
     server.listen(port, values.host, resolve);
   });
   const { port: bound } = server.address();
-  process.stdout.write(`diffpoints: serving http://${values.host}:${bound}/ (scenes in ${store.description})\n`);
+  const url = `http://${values.host}:${bound}/`;
+  if (values.json) process.stdout.write(JSON.stringify({ url, host: values.host, port: bound, store: store.description }) + '\n');
+  else process.stdout.write(`diffpoints: serving ${url} (scenes in ${store.description})\n`);
   await new Promise((resolve) => {
     const stop = () => server.close(resolve);
     process.once('SIGINT', stop);
