@@ -19,6 +19,17 @@ const usage = ['usage: diffpoints <command> [options]   (diffpoints <command> --
 const isHelp = (a) => a === '--help' || a === '-h';
 const firstLine = (e) => (e && e.message ? e.message.split('\n')[0] : String(e));
 
+// Anything that escapes a command is one line on stderr: node's own report quotes the
+// source line of the throw, and the core's Emscripten glue is one 56 KB line.
+function fatal(e) {
+  process.stderr.write(`diffpoints: ${firstLine(e)}\n`);
+  process.exit(1);
+}
+process.on('uncaughtException', fatal);
+process.on('unhandledRejection', fatal);
+// A reader that stops early (`| head`) closes the pipe: stop quietly, as Unix tools do.
+process.stdout.on('error', (e) => (e.code === 'EPIPE' ? process.exit(0) : fatal(e)));
+
 async function main(argv) {
   const [name, ...rest] = argv;
   if (isHelp(name) || name === 'help') {

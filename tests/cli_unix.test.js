@@ -1,11 +1,14 @@
-// The CLI as a Unix tool: --help and -h for the tool and each command, and every command
-// that prints results takes --json.
+// The CLI as a Unix tool: --help and -h for the tool and each command, a reader that stops
+// early (`| head`) ends it quietly, no error path prints the core's Emscripten glue, and
+// every command that prints results takes --json.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { once } from 'node:events';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { run, cli, models, tempDir } from './cli_helpers.js';
+import { createCoreInstance, coreModulePath } from '../cli/core_node.js';
 
 const COMMANDS = ['build', 'inspect', 'serve', 'render', 'compare'];
 const dir = tempDir();
@@ -35,6 +38,54 @@ test('no command, an unknown one or a bad option is a usage error (exit 2, stder
     assert.equal(r.code, 2, args.join(' '));
     assert.equal(r.stdout, '');
     assert.match(r.stderr, /usage|unknown/i);
+  }
+});
+
+test('the core installs no process handlers of its own', async () => {
+  // Emscripten's glue would rethrow every uncaught error from its one minified line, and
+  // node would print that line: wasm/CMakeLists.txt links the node flavour without them.
+  const before = ['uncaughtException', 'unhandledRejection'].map((e) => process.listenerCount(e));
+  await createCoreInstance();
+  assert.deepEqual(['uncaughtException', 'unhandledRejection'].map((e) => process.listenerCount(e)), before);
+  assert.doesNotMatch(readFileSync(coreModulePath, 'utf8'), /process\["on"\]\("(uncaughtException|unhandledRejection)"/);
+});
+
+test('`inspect --points | head` exits quietly', async () => {
+  const dp = path.join(dir, 'suzanne.dp');
+  assert.equal(run(['build', path.join(models, 'suzanne.obj'), '--no-simplify', '-o', dp]).code, 0);
+  const all = run(['inspect', dp, '--points']);
+  assert.equal(all.code, 0, all.stderr);
+  // more than a pipe's buffer, so the writer is still writing when the reader goes
+  assert.ok(all.stdout.length > 1 << 17, String(all.stdout.length));
+  const child = spawn(process.execPath, [cli, 'inspect', dp, '--points'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let stderr = '';
+  child.stderr.on('data', (d) => { stderr += d; });
+  const [first] = await once(child.stdout, 'data');
+  assert.match(String(first), /^\{/);
+  child.stdout.destroy(); // what head does after its lines
+  const [code, signal] = await once(child, 'exit');
+  assert.equal(signal, null);
+  assert.equal(code, 0);
+  assert.equal(stderr, '');
+  // and through a shell, as typed
+  const sh = spawnSync('bash', ['-c', `set -o pipefail; "${process.execPath}" "${cli}" inspect "${dp}" --points | head -n 3`], { encoding: 'utf8' });
+  assert.equal(sh.status, 0, sh.stderr);
+  assert.equal(sh.stderr, '');
+  assert.equal(sh.stdout.trim().split('\n').length, 3);
+});
+
+test('every error is one line naming the command, never a stack or the glue', () => {
+  const text = path.join(dir, 'text.dp');
+  const cases = [['inspect', text], ['build', text, '-o', path.join(dir, 'o.dp')], ['render', text, '-o', path.join(dir, 'o.png')],
+    ['compare', text, text], ['inspect', path.join(dir, 'missing.dp')]];
+  spawnSync('bash', ['-c', `printf 'not a model, not a scene\\n' > "${text}"`]);
+  for (const args of cases) {
+    const r = run(args);
+    assert.equal(r.code, 1, args.join(' '));
+    const lines = r.stderr.trim().split('\n');
+    assert.equal(lines.length, 1, r.stderr.slice(0, 400));
+    assert.match(lines[0], new RegExp(`^diffpoints ${args[0]}: `));
+    assert.ok(r.stderr.length < 400, r.stderr.slice(0, 400));
   }
 });
 

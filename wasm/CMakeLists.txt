@@ -69,10 +69,14 @@ if(EMSCRIPTEN)
   add_executable(dpcore_web bindings/wasm_api.cpp)
   target_link_libraries(dpcore_web PRIVATE dpcore)
   target_link_options(dpcore_web PRIVATE ${DP_WASM_LINK} -sEXPORT_ES6=1 -sENVIRONMENT=web,worker)
-  # Node: CommonJS (-sEXPORT_ES6 breaks under node in emscripten 3.1.6: __dirname).
+  # Node: CommonJS (-sEXPORT_ES6 breaks under node in emscripten 3.1.6: __dirname). The
+  # glue's own uncaughtException/unhandledRejection handlers rethrow from its one minified
+  # line, so node printed that line (56 KB) under any error of the CLI's: the CLI handles
+  # its errors itself.
   add_executable(dpcore_node bindings/wasm_api.cpp)
   target_link_libraries(dpcore_node PRIVATE dpcore)
-  target_link_options(dpcore_node PRIVATE ${DP_WASM_LINK} -sENVIRONMENT=node)
+  target_link_options(dpcore_node PRIVATE ${DP_WASM_LINK} -sENVIRONMENT=node
+    -sNODEJS_CATCH_EXIT=0 -sNODEJS_CATCH_REJECTION=0)
   set_target_properties(dpcore_web PROPERTIES SUFFIX ".mjs")
   set_target_properties(dpcore_node PROPERTIES SUFFIX ".cjs")
 else()
