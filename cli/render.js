@@ -11,12 +11,11 @@ import { existsSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
+import { MODES } from '../web/render/render_modes.js';
 import { UsageError, parseNumber } from './args.js';
 
 export const renderUsage =
-  'diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode dp|dp-exact|sp|rp|ep|reference|wireframe|ku|kv|mean|gauss|rho] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--json]';
-
-export const MODES = ['dp', 'dp-exact', 'sp', 'rp', 'ep', 'reference', 'wireframe', 'ku', 'kv', 'mean', 'gauss', 'rho'];
+  `diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode ${MODES.join('|')}] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--json]`;
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const MIME = {

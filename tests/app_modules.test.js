@@ -7,7 +7,8 @@ import { encodeHash, decodeHash, sceneIdFrom, sceneUrl } from '../web/app/url_st
 import { streamDP, memoryReader } from '../web/app/scene_stream.js';
 import { toBinaryPLY, weldVertices } from '../web/app/gltf_to_mesh.js';
 import { parseOFF, parseSTL, kindOf, pickMain } from '../web/app/file_open.js';
-import { ALL_MODES, BASELINES } from '../web/app/viewer.js';
+import { BASELINES } from '../web/app/viewer.js';
+import { MODES } from '../web/render/render_modes.js';
 import { buildDP, dpHeader, models } from './app_helpers.js';
 import { callCore } from '../cli/core_node.js';
 import { coreOptions } from '../web/app/build_options.js';
@@ -25,7 +26,7 @@ test('the view state survives the URL hash', () => {
   };
   const hash = encodeHash(state);
   assert.match(hash, /^mode=dp-exact&split=ep&up=z&ds=1&cam=1\.234568,-2,3\.5e-7,0,0\.25,-1&lights=d,0\.1,0\.2,0\.97,0\.75,0\.75,0\.75;p,10,-3,4,0,1,0,1,0,0\.125&shin=12&amb=0\.06&kd=/);
-  const { state: back, ignored } = decodeHash(`#${hash}`, { modes: ALL_MODES, baselines: BASELINES });
+  const { state: back, ignored } = decodeHash(`#${hash}`, { modes: MODES, baselines: BASELINES });
   assert.deepEqual(ignored, []);
   assert.equal(back.mode, 'dp-exact');
   assert.equal(back.split, true);
@@ -67,7 +68,7 @@ test('lights in the hash: two colours each, and the one colour of older links', 
 });
 
 test('malformed hash parameters are left out and named', () => {
-  const { state, ignored } = decodeHash('#mode=bogus&split=nope&up=x&cam=1,2,3&lights=q,1,2,3,4,5,6&shin=-1&amb=7&kd=1,2', { modes: ALL_MODES, baselines: BASELINES });
+  const { state, ignored } = decodeHash('#mode=bogus&split=nope&up=x&cam=1,2,3&lights=q,1,2,3,4,5,6&shin=-1&amb=7&kd=1,2', { modes: MODES, baselines: BASELINES });
   assert.deepEqual(state, {});
   assert.deepEqual(ignored, ['mode', 'split', 'up', 'cam', 'lights', 'shin', 'amb', 'kd/ks']);
   // a camera sitting on its target is no view

@@ -6,7 +6,8 @@
 // decoding), app/file_open.js + app/gltf_to_mesh.js (inputs), app/panel.js (lil-gui),
 // app/share.js + app/url_state.js (links).
 import { CoreClient } from './core_client.js';
-import { Viewer, ALL_MODES, BASELINES, MODE_LABELS } from './app/viewer.js';
+import { Viewer, BASELINES, MODE_LABELS } from './app/viewer.js';
+import { MODES } from './render/render_modes.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
 import { readInput, ACCEPT, parseReference } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
@@ -36,7 +37,7 @@ const viewer = new Viewer($('viewport'), {
   onStats: () => renderStats(),
   onError: (m) => { showMessage(m, true); showViewportMessage(m, true); },
 });
-const hashState = decodeHash(location.hash, { modes: ALL_MODES, baselines: BASELINES });
+const hashState = decodeHash(location.hash, { modes: MODES, baselines: BASELINES });
 let panel = null;
 
 function buildOptions() {

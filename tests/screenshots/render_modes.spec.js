@@ -8,7 +8,8 @@
 import { readFileSync } from 'node:fs';
 import { test as base, expect } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { startStaticServer, renderInPage, MODES } from '../../cli/render.js';
+import { startStaticServer, renderInPage } from '../../cli/render.js';
+import { MODES } from '../../web/render/render_modes.js';
 
 const W = 320, H = 240;
 const SCENE = { src: '/public/scenes/teapot.dp', dps: 19891 };

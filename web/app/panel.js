@@ -3,7 +3,8 @@
 // each light's type, position or direction, diffuse and specular colour), and a material
 // override.
 import GUI from 'lil-gui';
-import { ALL_MODES, BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
+import { BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
+import { MODES } from '../render/render_modes.js';
 
 const optionsOf = (modes) => Object.fromEntries(modes.map((m) => [MODE_LABELS[m] ?? m, m]));
 
@@ -59,7 +60,7 @@ export function createPanel(container, o) {
   const fv = gui.addFolder('View');
   const changed = () => o.onViewChange?.();
   const viewCtl = {
-    mode: fv.add(view, 'mode', optionsOf(ALL_MODES)).name('render mode').onChange((m) => { viewer.setMode(m); changed(); }),
+    mode: fv.add(view, 'mode', optionsOf(MODES)).name('render mode').onChange((m) => { viewer.setMode(m); changed(); }),
     split: fv.add(view, 'split').name('split: DP | baseline').onChange((on) => {
       try { viewer.setSplit(on, view.baseline); } catch (e) { o.onError?.(e.message); view.split = false; viewCtl.split.updateDisplay(); }
       changed();

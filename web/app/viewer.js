@@ -11,9 +11,10 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { concatChunks } from '../render/dp_decoder.js';
 import { DPMesh } from '../render/dp_mesh.js';
-import { createDPDrawable, loadDPShaders, DP_MODES, DEBUG_MODES } from '../render/dp_material.js';
+import { createDPDrawable, loadDPShaders } from '../render/dp_material.js';
 import { createNormalMapTexture } from '../render/normal_maps.js';
-import { createSplats, SPLAT_MODES } from '../render/splats.js';
+import { createSplats } from '../render/splats.js';
+import { MODES, DP_MODES, SPLAT_MODES, DEBUG_MODES } from '../render/render_modes.js';
 import { createReferenceMesh, dominantColors } from '../render/reference_mesh.js';
 import { falseColorRange } from '../render/debug_views.js';
 import { makeCamera, boundsSphere, DEFAULT_VIEW, DEFAULT_FOV } from '../render/view.js';
@@ -22,7 +23,6 @@ import { splatRadiiAsync } from './knn.js';
 
 THREE.ColorManagement.enabled = false; // as render_page.js: colours are linear, unconverted
 
-export const ALL_MODES = [...DP_MODES, ...SPLAT_MODES, 'reference', ...DEBUG_MODES];
 export const BASELINES = ['ep', 'rp', 'sp', 'reference', 'dp-exact'];
 export const MODE_LABELS = {
   dp: 'DP (normal maps)', 'dp-exact': 'DP exact (eq. 11)', sp: 'SP (squares)', rp: 'RP (rectangles)',
@@ -219,14 +219,14 @@ export class Viewer {
   // --- view state ------------------------------------------------------------------------
 
   setMode(mode) {
-    if (!ALL_MODES.includes(mode)) throw new Error(`unknown mode '${mode}'`);
+    if (!MODES.includes(mode)) throw new Error(`unknown mode '${mode}'`);
     this.mode = mode;
     this._updateLabels();
     this.requestDraw();
   }
 
   setSplit(on, baseline = this.baseline) {
-    if (!ALL_MODES.includes(baseline)) throw new Error(`unknown baseline '${baseline}'`);
+    if (!MODES.includes(baseline)) throw new Error(`unknown baseline '${baseline}'`);
     this.baseline = baseline;
     this.split = !!on;
     if (this.split && !this._pane('baseline') && this.ok) {

@@ -12,9 +12,8 @@ import { loadShaders } from './shader_sources.js';
 import { lightUniforms } from './lights.js';
 import { NM_LX, NM_MIN_RHO, NM_RES } from './normal_maps.js';
 import { pathDefines } from './dp_mesh.js';
+import { DP_MODES, DEBUG_MODES } from './render_modes.js';
 
-export const DP_MODES = ['dp', 'dp-exact'];
-export const DEBUG_MODES = ['wireframe', 'ku', 'kv', 'mean', 'gauss', 'rho'];
 export const SHADINGS = ['deferred', 'forward', 'prepass'];
 // Depth tent of the deferred pass 1 (dp_id.frag): corners pushed back by tent·(a + b).
 export const DEFAULT_TENT = 1;

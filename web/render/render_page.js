@@ -14,13 +14,12 @@ import { makeCamera, parseView } from './view.js';
 import { defaultLights, lightColors, MAX_LIGHTS } from './lights.js';
 import { createNormalMapTexture } from './normal_maps.js';
 import { DPMesh, expandedCorners } from './dp_mesh.js';
-import { createDPDrawable, DP_MODES, DEBUG_MODES } from './dp_material.js';
+import { createDPDrawable } from './dp_material.js';
 import { createReferenceMesh, dominantColors } from './reference_mesh.js';
 import { parseMeshFile } from './mesh_loader.js';
-import { createSplats, SPLAT_MODES } from './splats.js';
+import { createSplats } from './splats.js';
 import { falseColorRange } from './debug_views.js';
-
-export const MODES = [...DP_MODES, ...SPLAT_MODES, 'reference', ...DEBUG_MODES];
+import { MODES, DP_MODES, SPLAT_MODES, DEBUG_MODES } from './render_modes.js';
 
 /**
  * The light rig: the default one of lights.js for the camera, or with p.lights (a list,

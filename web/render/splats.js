@@ -16,8 +16,8 @@ import { loadShaders } from './shader_sources.js';
 import { lightUniforms } from './lights.js';
 import { DPMesh, pathDefines } from './dp_mesh.js';
 import { kthNeighborDistances } from './neighbors.js';
+import { SPLAT_MODES } from './render_modes.js';
 
-export const SPLAT_MODES = ['sp', 'rp', 'ep'];
 export const MASK_RES = 32;
 export const MASK_LAYERS = 256;
 
