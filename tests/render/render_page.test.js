@@ -3,7 +3,7 @@
 // normal map against eq. 11 per pixel, deferred against forward shading; and the CLI.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { renderJobs, startStaticServer, openRenderPage, renderInPage } from '../../cli/render.js';
 import { compareImages } from '../../cli/compare.js';
@@ -92,6 +92,52 @@ test('CLI: render writes a PNG, compare reads two and reports JSON', () => {
   assert.equal(run(['render', 'sphere', '-o', a, '--mode', 'nope']).code, 2);
   assert.equal(run(['render', path.join(dir, 'missing.dp'), '-o', a]).code, 1);
   assert.equal(run(['compare', a]).code, 2);
+});
+
+// Two open surfaces, each seen from its concave side (all back faces) and from its convex
+// side: a bowl (a triangulated hemisphere, wound and oriented outwards) from above and
+// below, and a dish (one bicubic Bézier patch, z = (x² + y²) / 2, whose n = Su × Sv points
+// down) from +z and -z. Every mode culls back faces unless asked to draw both sides.
+test('every mode has one back-face default: culled, unless double-sided', async () => {
+  const dir = tempDir();
+  const n = 12, m = 24, v = ['v 0 -1 0'], f = [];
+  for (let i = 0; i < n; i++) {
+    const t = Math.PI / 2 + (i * Math.PI) / 2 / n; // polar angle from the rim (i = 0) down
+    for (let j = 0; j < m; j++) v.push(`v ${Math.sin(t) * Math.cos((2 * Math.PI * j) / m)} ${Math.cos(t)} ${Math.sin(t) * Math.sin((2 * Math.PI * j) / m)}`);
+  }
+  const at = (i, j) => 2 + i * m + (j % m); // 1-based; the pole is 1
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j < m; j++) {
+      if (i + 1 < n) f.push(`f ${at(i, j)} ${at(i, j + 1)} ${at(i + 1, j)}`, `f ${at(i, j + 1)} ${at(i + 1, j + 1)} ${at(i + 1, j)}`);
+      else f.push(`f ${at(i, j)} ${at(i, j + 1)} 1`);
+    }
+  }
+  const grid = [-1, -1 / 3, 1 / 3, 1], dish = ['1', '3 3'];
+  for (const x of grid) for (const y of grid) dish.push(`${x} ${y} ${(x * x + y * y) / 2}`); // rows in x, points in y
+  const sources = [
+    { file: 'bowl.obj', text: [...v, ...f].join('\n') + '\n', up: 'y' },
+    { file: 'dish.bpt', text: dish.join('\n') + '\n', up: 'z' },
+  ];
+  const w = 96, h = 72, list = [];
+  for (const src of sources) {
+    const model = path.join(dir, src.file), dp = path.join(dir, `${src.file}.dp`);
+    writeFileSync(model, src.text);
+    const b = run(['build', model, '--no-simplify', '-o', dp]);
+    assert.equal(b.code, 0, b.stderr);
+    for (const mode of ['reference', 'dp', 'dp-exact', 'sp', 'rp', 'ep']) {
+      for (const view of ['0,90', '0,-90']) {
+        for (const doubleSided of [false, true]) list.push({ input: dp, model, up: src.up, mode, view, doubleSided, width: w, height: h, frames: 0 });
+      }
+    }
+  }
+  const out = await renderJobs(list);
+  const covered = (rgba) => { let k = 0; for (let i = 0; i < rgba.length; i += 4) if (rgba[i] | rgba[i + 1] | rgba[i + 2]) k++; return k; };
+  list.forEach((job, i) => {
+    const px = covered(out[i].rgba);
+    const label = `${path.basename(job.model)}, ${job.mode} from ${job.view}${job.doubleSided ? ', double-sided' : ''}: ${px} px`;
+    if (job.view === '0,90' && !job.doubleSided) assert.ok(px < 0.01 * w * h, label);
+    else assert.ok(px > 0.15 * w * h, label);
+  });
 });
 
 // One light, diffuse pure green and specular pure red, no ambient: green where lit, red only

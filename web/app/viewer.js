@@ -445,7 +445,7 @@ export class Viewer {
       if (!mesh || !mesh.position?.length || (mesh.index && !mesh.index.length)) return { note: 'reference: the source has no triangles to draw' };
       const { kd, ks } = this.material.override ? { kd: this.material.diffuse, ks: this.material.specular } : dominantColors(sc.dps);
       const scene = new THREE.Scene();
-      const m = await createReferenceMesh(mesh, { rig, kd, ks, doubleSided: doubleSided || !!mesh.doubleSided });
+      const m = await createReferenceMesh(mesh, { rig, kd, ks, doubleSided });
       scene.add(m);
       const triangles = mesh.index ? mesh.index.length / 3 : mesh.position.length / 9;
       return {

@@ -117,9 +117,10 @@ function bernsteinD(n, i, t) {
 
 /**
  * Bézier patches in the .bpt text form (count; per patch 'du dv' then (du+1)(dv+1) control
- * points), tessellated `res`×`res` per patch with exact normals Su × Sv; where that vanishes
- * (the teapot's lid tip and bottom centre) the normal is taken a little inside the domain.
- * The orientation is the patches' own: render it double-sided.
+ * points), tessellated `res`×`res` per patch with exact normals; where they vanish (the
+ * teapot's lid tip and bottom centre) the normal is taken a little inside the domain. u runs
+ * along a row of control points and v across rows, as in the core's reader (bpt_reader.cpp),
+ * so that n = Su × Sv and the winding face out of the teapot: drawn single-sided like the DPs.
  */
 export function parseBPT(text, res = 48) {
   const tok = text.split(/\s+/).filter(Boolean).map(Number);
@@ -141,7 +142,8 @@ export function parseBPT(text, res = 48) {
           for (let k = 0; k < 3; k++) { S[k] += bu * bv * c[k]; Su[k] += dbu * bv * c[k]; Sv[k] += bu * dbv * c[k]; }
         }
       }
-      return { S, n: [Su[1] * Sv[2] - Su[2] * Sv[1], Su[2] * Sv[0] - Su[0] * Sv[2], Su[0] * Sv[1] - Su[1] * Sv[0]] };
+      // Su, Sv here are the derivatives along rows (i) and within a row (j): n = Sv × Su
+      return { S, n: [Sv[1] * Su[2] - Sv[2] * Su[1], Sv[2] * Su[0] - Sv[0] * Su[2], Sv[0] * Su[1] - Sv[1] * Su[0]] };
     };
     const base = pos.length / 3;
     for (let a = 0; a <= res; a++) {
@@ -164,11 +166,11 @@ export function parseBPT(text, res = 48) {
     for (let a = 0; a < res; a++) {
       for (let b = 0; b < res; b++) {
         const i0 = base + a * W + b, i1 = i0 + W, i2 = i0 + 1, i3 = i1 + 1;
-        idx.push(i0, i1, i2, i2, i1, i3); // (Su × Sv) side front
+        idx.push(i0, i2, i1, i2, i3, i1); // the n side front
       }
     }
   }
-  return { position: new Float32Array(pos), normal: new Float32Array(nor), index: new Uint32Array(idx), doubleSided: true };
+  return { position: new Float32Array(pos), normal: new Float32Array(nor), index: new Uint32Array(idx) };
 }
 
 /** Chooses the reader from the file name. */

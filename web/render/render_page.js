@@ -170,7 +170,7 @@ async function prepare(p) {
     }
     const { kd, ks } = dominantColors(dps);
     const scene = new THREE.Scene();
-    scene.add(await createReferenceMesh(mesh, { rig, kd, ks, doubleSided: doubleSided || !!mesh.doubleSided }));
+    scene.add(await createReferenceMesh(mesh, { rig, kd, ks, doubleSided }));
     stats.triangles = mesh.index ? mesh.index.length / 3 : mesh.position.length / 9;
     draw = () => r.render(scene, camera);
   }
