@@ -2,66 +2,69 @@
 //   [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading S] [--tent T] [--no-clip]
 //   [--path P] [--frames N] [--json]`   (docs/RENDERING.md)
 // Draws one frame in headless Chromium (SwiftShader WebGL2 unless a GPU is there) through
-// web/render/render_page.html, served from this checkout by a static server on
+// web/render/render_page.html, served as the app serves it (server/static_files.js) on
 // 127.0.0.1 (ephemeral port), and writes it as a PNG. A scene may be a .dp file or an
 // analytic test scene: sphere[:N][,eps=E], torus[:UxV][,eps=E].
 import { createServer } from 'node:http';
-import { readFile, stat, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, rm, stat, symlink, writeFile } from 'node:fs/promises';
 import { existsSync } from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
+import { APP_MOUNTS } from '../server/app_server.js';
+import { CompressionCache } from '../server/compression.js';
+import { serveStatic } from '../server/static_files.js';
 import { MODES } from '../web/render/render_modes.js';
 import { UsageError, parseNumber } from './args.js';
 
 export const renderUsage =
   `diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode ${MODES.join('|')}] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--json]`;
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const MIME = {
-  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
-  '.json': 'application/json', '.glsl': 'text/plain; charset=utf-8', '.vert': 'text/plain; charset=utf-8',
-  '.frag': 'text/plain; charset=utf-8', '.wasm': 'application/wasm', '.css': 'text/css',
-};
-
 export const CHROMIUM_ARGS = ['--no-sandbox', '--headless=new', '--use-gl=angle', '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
 
+const INPUT_PREFIX = '/__input/';
+
 /**
- * A static server of the checkout on 127.0.0.1 (ephemeral port). `extra` maps URL paths
- * (e.g. '/__input/scene.dp') to files outside the tree. Returns { url, close }.
+ * The app's static files (server/app_server.js APP_MOUNTS) on 127.0.0.1 (ephemeral port),
+ * the render page at /render/render_page.html. `extra` maps URL paths under /__input/
+ * (e.g. '/__input/0/scene.dp') to files elsewhere: links to them in a folder of their own
+ * are mounted there, so nothing beside them is served. Returns { url, close }.
  */
 export async function startStaticServer(extra = {}) {
-  const server = createServer(async (req, res) => {
-    try {
-      const url = new URL(req.url, 'http://x');
-      let file = extra[decodeURIComponent(url.pathname)];
-      if (!file) {
-        const rel = path.normalize(decodeURIComponent(url.pathname)).replace(/^([/\\])+/, '');
-        file = path.join(ROOT, rel);
-        if (!file.startsWith(ROOT + path.sep)) throw Object.assign(new Error('outside'), { status: 403 });
-      }
-      const info = await stat(file).catch(() => null);
-      if (!info || !info.isFile()) throw Object.assign(new Error('not found'), { status: 404 });
-      const body = await readFile(file);
-      res.writeHead(200, {
-        'content-type': MIME[path.extname(file)] ?? 'application/octet-stream',
-        'content-length': body.length,
-        'cache-control': 'no-store',
-      });
-      res.end(body);
-    } catch (e) {
-      res.writeHead(e.status ?? 500, { 'content-type': 'text/plain' });
-      res.end(String(e.message));
-    }
+  const inputs = await mkdtemp(path.join(os.tmpdir(), 'diffpoints-render-'));
+  for (const [urlPath, file] of Object.entries(extra)) {
+    if (!urlPath.startsWith(INPUT_PREFIX)) throw new Error(`${urlPath}: render inputs are served under ${INPUT_PREFIX}`);
+    const link = path.join(inputs, ...urlPath.slice(INPUT_PREFIX.length).split('/'));
+    await mkdir(path.dirname(link), { recursive: true });
+    await symlink(path.resolve(file), link);
+  }
+  const mounts = [[INPUT_PREFIX, inputs], ...APP_MOUNTS];
+  const cache = new CompressionCache();
+  const server = createServer((req, res) => {
+    serveStatic(mounts, req.url.split('?', 1)[0], req, res, cache).then((served) => {
+      if (!served) res.writeHead(404, { 'content-type': 'text/plain' }).end('not found\n');
+    }, (e) => {
+      if (res.headersSent) res.destroy();
+      else res.writeHead(500, { 'content-type': 'text/plain' }).end(String(e.message));
+    });
   });
-  await new Promise((resolve, reject) => {
-    server.once('error', reject);
-    server.listen(0, '127.0.0.1', resolve);
-  });
+  try {
+    await new Promise((resolve, reject) => {
+      server.once('error', reject);
+      server.listen(0, '127.0.0.1', resolve);
+    });
+  } catch (e) {
+    await rm(inputs, { recursive: true, force: true });
+    throw e;
+  }
   const { port } = server.address();
-  return { url: `http://127.0.0.1:${port}`, close: () => new Promise((r) => server.close(r)) };
+  const close = async () => {
+    await new Promise((r) => server.close(r));
+    await rm(inputs, { recursive: true, force: true });
+  };
+  return { url: `http://127.0.0.1:${port}`, close };
 }
 
 export function chromiumPath() {
@@ -80,7 +83,7 @@ export async function openRenderPage(serverUrl, { args = CHROMIUM_ARGS } = {}) {
     const errors = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text()); });
-    await page.goto(`${serverUrl}/web/render/render_page.html`);
+    await page.goto(`${serverUrl}/render/render_page.html`);
     await page.waitForFunction(() => window.dpReady === true, null, { timeout: 30000 }).catch(() => {
       throw new Error(`the render page did not load: ${errors.join('; ') || 'timeout'}`);
     });

@@ -30,7 +30,7 @@ const test = base.extend({
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text()); });
     await page.setViewportSize({ width: W, height: H });
-    await page.goto(`${renderServer.url}/web/render/render_page.html`);
+    await page.goto(`${renderServer.url}/render/render_page.html`);
     await page.waitForFunction(() => window.dpReady === true, null, { timeout: 30_000 }).catch(() => {
       throw new Error(`the render page did not load: ${errors.join('; ') || 'timeout'}`);
     });
