@@ -1,12 +1,13 @@
-// `diffpoints render <file.dp|scene> -o out.png [--mode M] [--size WxH] [--view az,el,dist]
+// `diffpoints render <file.dp|model|scene> -o out.png [--mode M] [--size WxH] [--view az,el,dist]
 //   [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading S] [--tent T] [--no-clip]
 //   [--path P] [--frames N] [--json]`   (docs/RENDERING.md)
 // Draws one frame in headless Chromium (SwiftShader WebGL2 unless a GPU is there) through
 // web/render/render_page.html, served as the app serves it (server/static_files.js) on
-// 127.0.0.1 (ephemeral port), and writes it as a PNG. A scene may be a .dp file or an
-// analytic test scene: sphere[:N][,eps=E], torus[:UxV][,eps=E].
+// 127.0.0.1 (ephemeral port), and writes it as a PNG. A scene may be a .dp file, a model
+// (built by the core first, as `diffpoints build` would) or an analytic test scene:
+// sphere[:N][,eps=E], torus[:UxV][,eps=E].
 import { createServer } from 'node:http';
-import { mkdir, mkdtemp, rm, stat, symlink, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, open, rm, stat, symlink, writeFile } from 'node:fs/promises';
 import { existsSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -15,10 +16,11 @@ import { APP_MOUNTS } from '../server/app_server.js';
 import { CompressionCache } from '../server/compression.js';
 import { serveStatic } from '../server/static_files.js';
 import { MODES } from '../web/render/render_modes.js';
-import { UsageError, parseNumber } from './args.js';
+import { callCore } from './core_node.js';
+import { UsageError, parseNumber, readInput } from './args.js';
 
 export const renderUsage =
-  `diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode ${MODES.join('|')}] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--json]`;
+  `diffpoints render <file.dp|model|sphere[:N]|torus[:UxV]> -o <out.png> [--mode ${MODES.join('|')}] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--json]`;
 
 export const CHROMIUM_ARGS = ['--no-sandbox', '--headless=new', '--use-gl=angle', '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--disable-background-networking',
@@ -163,6 +165,22 @@ export async function renderJobs(jobs) {
   }
 }
 
+const DP_MAGIC = 'DPTS'; // docs/FORMAT.md
+
+// 'scene' (analytic), 'dp' (by its magic) or 'model' (anything else: the core reads it).
+async function inputKind(input) {
+  if (isSceneName(input) && !existsSync(input)) return 'scene';
+  const info = await stat(input).catch(() => null);
+  if (!info || !info.isFile()) throw new Error(`${input}: cannot read (no such file)`);
+  const f = await open(input, 'r');
+  try {
+    const { buffer, bytesRead } = await f.read(Buffer.alloc(4), 0, 4, 0);
+    return bytesRead === 4 && buffer.toString('latin1') === DP_MAGIC ? 'dp' : 'model';
+  } finally {
+    await f.close();
+  }
+}
+
 export async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
@@ -193,10 +211,6 @@ export async function renderCommand(argv) {
   if (values.path !== undefined && !/^(indexed|nonindexed|attributes|instanced:[1-9][0-9]*)$/.test(values.path)) {
     throw new UsageError(`--path must be indexed, nonindexed, attributes or instanced:K, got '${values.path}'`);
   }
-  if (values.mode === 'reference' && !values.model && !isSceneName(positionals[0])) {
-    throw new UsageError('--mode reference needs --model (the mesh or patches the DPs were built from)');
-  }
-  const input = positionals[0];
   if (!MODES.includes(values.mode)) throw new UsageError(`--mode must be one of ${MODES.join(' ')}, got '${values.mode}'`);
   const [width, height] = parseSize(values.size);
   const frames = parseNumber('--frames', values.frames, { integer: true });
@@ -205,27 +219,46 @@ export async function renderCommand(argv) {
     const { parseView } = await import('../web/render/view.js');
     try { parseView(values.view); } catch (e) { throw new UsageError(e.message); }
   }
-  if (!isSceneName(input) || existsSync(input)) {
-    const info = await stat(input).catch(() => null);
-    if (!info || !info.isFile()) throw new Error(`${input}: cannot read (no such file)`);
+  let input = positionals[0], model = values.model;
+  const kind = await inputKind(input);
+  if (kind === 'model' && model) throw new UsageError(`${input} is a model already: --model is for a .dp file's source`);
+  if (kind === 'dp' && values.mode === 'reference' && !model) {
+    throw new UsageError('--mode reference of a .dp file needs --model (the mesh or patches it was built from)');
   }
-  if (values.model) {
-    const info = await stat(values.model).catch(() => null);
-    if (!info || !info.isFile()) throw new Error(`${values.model}: cannot read (no such file)`);
+  if (model) {
+    const info = await stat(model).catch(() => null);
+    if (!info || !info.isFile()) throw new Error(`${model}: cannot read (no such file)`);
   }
-  const [res] = await renderJobs([{
-    input, model: values.model, mode: values.mode, width, height, view: values.view, frames, path: values.path,
-    doubleSided: values['double-sided'], up: values.up, shading: values.shading, tent,
-    clip: values['no-clip'] ? false : undefined,
-  }]);
-  await writePNG(values.output, width, height, res.rgba);
-  const report = {
-    output: values.output, mode: values.mode, width, height, primitives: res.stats.primitives,
-    medianFrameMs: res.medianFrameMs, frameMs: res.frameMs, stats: res.stats, renderer: res.renderer,
-  };
-  if (values.json) process.stdout.write(JSON.stringify(report) + '\n');
-  else {
-    const ft = res.medianFrameMs === null ? '' : `, median frame ${res.medianFrameMs.toFixed(1)} ms (${frames} timed)`;
-    process.stdout.write(`${values.output}: ${values.mode}, ${res.stats.primitives} primitives, ${width}x${height}${ft}\n`);
+  let built = null;
+  try {
+    if (kind === 'model') {
+      // The core reads the model as `diffpoints build` does: its DPs frame the view and give
+      // the colours (and in the other modes are what is drawn), so a reference render and
+      // a DP render of one model line up pixel for pixel. The reference needs no simplification.
+      built = await mkdtemp(path.join(os.tmpdir(), 'diffpoints-render-build-'));
+      const { file } = await callCore('build', await readInput(input), input, { simplify: values.mode !== 'reference' }, undefined);
+      const dp = path.join(built, 'scene.dp');
+      await writeFile(dp, file);
+      if (values.mode === 'reference') model = input;
+      input = dp;
+    }
+    const [res] = await renderJobs([{
+      input, model, mode: values.mode, width, height, view: values.view, frames, path: values.path,
+      doubleSided: values['double-sided'], up: values.up, shading: values.shading, tent,
+      clip: values['no-clip'] ? false : undefined,
+    }]);
+    await writePNG(values.output, width, height, res.rgba);
+    const report = {
+      output: values.output, mode: values.mode, width, height, primitives: res.stats.primitives,
+      medianFrameMs: res.medianFrameMs, frameMs: res.frameMs, stats: res.stats, renderer: res.renderer,
+    };
+    if (values.json) process.stdout.write(JSON.stringify(report) + '\n');
+    else {
+      const ft = res.medianFrameMs === null ? '' : `, median frame ${res.medianFrameMs.toFixed(1)} ms (${frames} timed)`;
+      const what = values.mode === 'reference' ? `${res.stats.triangles} triangles` : `${res.stats.primitives} primitives`;
+      process.stdout.write(`${values.output}: ${values.mode}, ${what}, ${width}x${height}${ft}\n`);
+    }
+  } finally {
+    if (built) await rm(built, { recursive: true, force: true });
   }
 }

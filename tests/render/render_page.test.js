@@ -7,7 +7,7 @@ import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { renderJobs, startStaticServer, openRenderPage, renderInPage } from '../../cli/render.js';
 import { compareImages } from '../../cli/compare.js';
-import { run, tempDir } from '../cli_helpers.js';
+import { run, models, tempDir } from '../cli_helpers.js';
 
 const W = 320, H = 240;
 let res = {};
@@ -92,6 +92,33 @@ test('CLI: render writes a PNG, compare reads two and reports JSON', () => {
   assert.equal(run(['render', 'sphere', '-o', a, '--mode', 'nope']).code, 2);
   assert.equal(run(['render', path.join(dir, 'missing.dp'), '-o', a]).code, 1);
   assert.equal(run(['compare', a]).code, 2);
+});
+
+test('CLI: render <model> --mode reference draws the model, framed as its .dp', () => {
+  const dir = tempDir();
+  const spot = path.join(models, 'spot.obj');
+  const size = ['--size', '120x90', '--frames', '0'];
+  const own = path.join(dir, 'own.png'), viaDP = path.join(dir, 'via.png'), dp = path.join(dir, 'dp.png');
+  let r = run(['render', spot, '-o', own, '--mode', 'reference', '--json', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  const report = JSON.parse(r.stdout);
+  assert.equal(report.mode, 'reference');
+  assert.equal(report.stats.triangles, 5856);
+  // the same pixels as the .dp built from it with the model beside it
+  const file = path.join(dir, 'spot.dp');
+  assert.equal(run(['build', spot, '--no-simplify', '-o', file]).code, 0);
+  r = run(['render', file, '--model', spot, '-o', viaDP, '--mode', 'reference', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  assert.ok(readFileSync(own).equals(readFileSync(viaDP)), 'a model renders as its .dp with --model');
+  // any mode takes the model: its DPs, built as `diffpoints build` would, cover it
+  r = run(['render', spot, '-o', dp, '--json', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  assert.equal(JSON.parse(r.stdout).mode, 'dp');
+  const c = JSON.parse(run(['compare', dp, own, '--json']).stdout);
+  assert.ok(c.referencePixels > 0.1 * 120 * 90, String(c.referencePixels));
+  assert.ok(c.holes < 0.01 * c.referencePixels, `${c.holes} holes`);
+  assert.equal(run(['render', spot, '--model', spot, '-o', dp]).code, 2, 'a model needs no --model');
+  assert.equal(run(['render', file, '-o', dp, '--mode', 'reference']).code, 2, 'a .dp needs its --model for the reference');
 });
 
 // Two open surfaces, each seen from its concave side (all back faces) and from its convex
