@@ -1,9 +1,7 @@
 // Shared by the app's browser tests (tests/app_*.test.js): the app server on an ephemeral
-// port (with a scene store in a temporary directory where the server has one; else a
-// stand-in for POST /api/scenes and GET /scenes/<id>.dp that keeps the same contract),
-// headless Chromium as the renderer launches it, and image helpers.
-import { createHash } from 'node:crypto';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+// port with a scene store in a temporary directory, headless Chromium as the renderer
+// launches it, and image helpers.
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import http from 'node:http';
 import os from 'node:os';
 import path from 'node:path';
@@ -11,6 +9,7 @@ import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { PNG } from 'pngjs';
 import { createAppServer } from '../server/app_server.js';
+import { openSceneStore } from '../server/scene_store.js';
 import { CHROMIUM_ARGS, chromiumPath } from '../cli/render.js';
 import { callCore } from '../cli/core_node.js';
 import { decodeDP } from '../web/render/dp_decoder.js';
@@ -23,23 +22,13 @@ export const models = path.join(root, 'tests', 'fixtures', 'models');
 export const BACKGROUND = [24, 26, 31]; // web/app/viewer.js
 
 /**
- * Starts the app server behind a thin wrapper. Returns { base, close, realStore }:
- * realStore is false where the server has no scene store yet, and then the wrapper
- * answers POST /api/scenes and GET /scenes/<id>.dp itself, to the same contract.
+ * Starts the app server on a store of its own. Returns { base, close }.
  * slow: { '/url/path': bytesPerSecond } sends those files in pieces over time, so that
  * a download lasts long enough to watch what the page does meanwhile.
  */
 export async function startServer({ slow = {} } = {}) {
   const dir = mkdtempSync(path.join(os.tmpdir(), 'diffpoints-app-test-'));
-  let app, realStore = false;
-  if (!process.env.APP_TEST_STAND_IN && existsSync(path.join(root, 'server', 'scene_store.js'))) {
-    const { openSceneStore } = await import('../server/scene_store.js');
-    app = createAppServer({ store: await openSceneStore(dir) });
-    realStore = true;
-  } else {
-    app = createAppServer();
-  }
-  const scenes = new Map();
+  const app = createAppServer({ store: await openSceneStore(dir) });
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://x');
     if (slow[url.pathname] && req.method === 'GET') {
@@ -58,31 +47,12 @@ export async function startServer({ slow = {} } = {}) {
       tick();
       return;
     }
-    if (!realStore && url.pathname === '/api/scenes' && req.method === 'POST') {
-      const parts = [];
-      req.on('data', (d) => parts.push(d));
-      req.on('end', () => {
-        const body = Buffer.concat(parts);
-        const id = createHash('sha256').update(body).digest('hex');
-        scenes.set(id, body);
-        res.writeHead(201, { 'Content-Type': 'application/json' });
-        res.end(JSON.stringify({ id, url: `/?scene=${id}`, scene: `/scenes/${id}.dp` }));
-      });
-      return;
-    }
-    const m = /^\/scenes\/([0-9a-f]{64})\.dp$/.exec(url.pathname);
-    if (!realStore && m) {
-      const body = scenes.get(m[1]);
-      if (!body) return res.writeHead(404).end('no such scene\n');
-      res.writeHead(200, { 'Content-Type': 'application/octet-stream', 'Content-Length': body.length });
-      return res.end(body);
-    }
     app.emit('request', req, res);
   });
   await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
   const base = `http://127.0.0.1:${server.address().port}/`;
   return {
-    base, realStore,
+    base,
     close: () => new Promise((resolve) => {
       server.closeAllConnections?.();
       server.close(() => { rmSync(dir, { recursive: true, force: true }); resolve(); });

@@ -31,7 +31,6 @@ async function settle(page) {
 }
 
 test('a shared link opens the same scene with the same camera, lights and mode', async (t) => {
-  if (!srv.realStore) t.diagnostic('the server has no scene store: the test stands in for POST /api/scenes and GET /scenes/<id>.dp');
   const { page, errors } = await openPage(browser, srv.base, { defaultScene: spotDP });
   await waitLoaded(page);
 
