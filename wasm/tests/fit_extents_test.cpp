@@ -98,8 +98,7 @@ class TeapotFit : public ::testing::TestWithParam<bool> {};
 
 // Simplified or not, the fitted teapot stays covered on a check set other than the pieces.
 TEST_P(TeapotFit, StaysHoleFreeWithFarLessArea) {
-  const std::string bytes = slurp(DP_MODELS_DIR "/teapot.bpt");
-  if (bytes.empty()) GTEST_SKIP() << "no teapot.bpt";
+  const std::string bytes = read_test_model("teapot.bpt");
   BuildOptions options;
   options.grid = 24;
   options.simplify = GetParam();
@@ -120,8 +119,7 @@ INSTANTIATE_TEST_SUITE_P(SimplifiedOrNot, TeapotFit, ::testing::Bool());
 
 // A mesh with sharp creases: fitted DPs stay covered on a finer check than the fit's own.
 TEST(FitExtents, FandiskMeshStaysCovered) {
-  const std::string bytes = slurp(DP_MODELS_DIR "/fandisk.obj");
-  if (bytes.empty()) GTEST_SKIP() << "no fandisk.obj";
+  const std::string bytes = read_test_model("fandisk.obj");
   BuildOptions options;
   const BuildResult plain = build_differential_points(bytes, "fandisk.obj", options);
   options.fit = true;
@@ -155,8 +153,7 @@ TEST(FitExtents, MeshPiecesTileEachTriangle) {
 }
 
 TEST(FitExtents, FileKeepsFittedSizesAndFlagsThem) {
-  const std::string bytes = slurp(DP_MODELS_DIR "/teapot.bpt");
-  if (bytes.empty()) GTEST_SKIP() << "no teapot.bpt";
+  const std::string bytes = read_test_model("teapot.bpt");
   BuildOptions options;
   options.grid = 16;
   const BuildResult plain = build_differential_points(bytes, "teapot.bpt", options);

@@ -9,10 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
-#include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -61,8 +59,7 @@ class MeshReaderModels : public ::testing::TestWithParam<Model> {};
 
 TEST_P(MeshReaderModels, LoadsWithExactCounts) {
   const Model& m = GetParam();
-  const std::string bytes = slurp(std::string(DP_MODELS_DIR) + "/" + m.file);
-  ASSERT_FALSE(bytes.empty()) << m.file;
+  const std::string bytes = read_test_model(m.file);
   MeshReadReport r;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();

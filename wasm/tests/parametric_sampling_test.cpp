@@ -6,11 +6,10 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "input_error.h"
 #include "patch_readers.h"
+#include "test_files.h"
 
 namespace dp {
 namespace {
@@ -323,10 +322,7 @@ TEST(ParametricSampling, FullyDegeneratePatchIsAnInputError) {
 }
 
 std::vector<NurbsSurface> teapot() {
-  std::ifstream f(DP_MODELS_DIR "/teapot.bpt");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return read_bpt(ss.str(), "teapot.bpt");
+  return read_bpt(read_test_model("teapot.bpt"), "teapot.bpt");
 }
 
 double angle_deg(const Vec3& a, const Vec3& b) {

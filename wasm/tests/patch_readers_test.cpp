@@ -3,22 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "input_error.h"
 #include "parametric_sampling.h"
+#include "test_files.h"
 
 namespace dp {
 namespace {
-
-std::string teapot_text() {
-  std::ifstream f(DP_MODELS_DIR "/teapot.bpt");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
 
 Vec3 normal_at(const NurbsSurface& s, double u, double v) {
   return principal_frame(nurbs_derivatives(s, u, v)).n;
@@ -38,7 +30,7 @@ void expect_error(Read read, std::string_view text, std::vector<std::string> fra
 }
 
 TEST(PatchReaderBpt, TeapotHas32BicubicPatchesInFileOrder) {
-  const std::vector<NurbsSurface> patches = read_bpt(teapot_text(), "teapot.bpt");
+  const std::vector<NurbsSurface> patches = read_bpt(read_test_model("teapot.bpt"), "teapot.bpt");
   ASSERT_EQ(patches.size(), 32u);
   for (const NurbsSurface& s : patches) {
     EXPECT_EQ(s.degree_u, 3);
@@ -73,7 +65,7 @@ TEST(PatchReaderBpt, NonSquareDegreesMapRowsToV) {
 // away from the z axis or down, the knob and lid (20–27) up, the handle (12–15) and spout (16–19)
 // away from their own tubes, seen at the points farthest along ±y.
 TEST(PatchReaderBpt, TeapotNormalsPointOutward) {
-  const std::vector<NurbsSurface> patches = read_bpt(teapot_text(), "teapot.bpt");
+  const std::vector<NurbsSurface> patches = read_bpt(read_test_model("teapot.bpt"), "teapot.bpt");
   for (int k = 4; k < 12; ++k) {  // body
     for (double u : {0.2, 0.5, 0.8})
       for (double v : {0.1, 0.5, 0.9}) {
@@ -116,7 +108,7 @@ TEST(PatchReaderBpt, TeapotNormalsPointOutward) {
 // Where two patches share a whole edge, their normals agree in sign along it: the
 // orientation is consistent across the patch network, not only where checked above.
 TEST(PatchReaderBpt, TeapotOrientationIsConsistentAcrossSharedEdges) {
-  const std::vector<NurbsSurface> patches = read_bpt(teapot_text(), "teapot.bpt");
+  const std::vector<NurbsSurface> patches = read_bpt(read_test_model("teapot.bpt"), "teapot.bpt");
   const int grid = 9;
   const auto samples = sample_patches(patches, grid);
   std::map<std::pair<int, int>, std::vector<std::pair<Vec3, Vec3>>> shared;  // normals per patch pair

@@ -8,11 +8,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numeric>
 #include <random>
 #include <set>
-#include <sstream>
 
 #include "analytic_meshes.h"
 #include "build_pipeline.h"
@@ -27,6 +25,7 @@
 #include "rectangle_size.h"
 #include "redundancy.h"
 #include "tangent_rect.h"
+#include "test_files.h"
 
 namespace dp {
 namespace {
@@ -520,13 +519,6 @@ TEST(Simplify, MeshSphereFromTheOneRing) {
   EXPECT_TRUE(uncovered_samples(subset(dps, kept), samples).empty());
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 // The greedy loop of §IV-C written plainly, as simplify() was before it was made fast: one
 // heap (a std::set) over all DPs, N(p) as lists with their terms, every pair eq. 5 offers
 // tested afresh and every term computed afresh. The running sums follow the same additions
@@ -613,8 +605,7 @@ TEST(Simplify, KeepsWhatThePlainLoopKeeps) {
   const analytic::AnalyticMesh m = analytic::sphere(1.0, 1500, true);
   check(exact_sphere_dps(m), [&](const auto& d) { return mesh_neighbours(d, m.mesh); }, "mesh");
 
-  const std::string bytes = slurp(DP_MODELS_DIR "/teapot.bpt");
-  if (bytes.empty()) GTEST_SKIP() << "no teapot.bpt";
+  const std::string bytes = read_test_model("teapot.bpt");
   BuildOptions options;
   options.grid = 16;
   options.simplify = false;
@@ -625,8 +616,7 @@ TEST(Simplify, KeepsWhatThePlainLoopKeeps) {
 // The real thing at a small grid: every patch boundary, the collapsed lid tip and bottom
 // centre, the handle and spout.
 TEST(Simplify, TeapotStaysHoleFree) {
-  const std::string bytes = slurp(DP_MODELS_DIR "/teapot.bpt");
-  if (bytes.empty()) GTEST_SKIP() << "no teapot.bpt";
+  const std::string bytes = read_test_model("teapot.bpt");
   BuildOptions options;
   options.grid = 24;
   options.simplify = false;  // this test simplifies the samples itself
@@ -646,8 +636,7 @@ TEST(Simplify, TeapotStaysHoleFree) {
 // the two counts disagree on.
 TEST(Simplify, MeshModelsStayHoleFree) {
   for (const char* file : {"spot.obj", "fandisk.obj", "stanford-bunny.obj"}) {
-    const std::string bytes = slurp(std::string(DP_MODELS_DIR "/") + file);
-    if (bytes.empty()) GTEST_SKIP() << "no " << file;
+    const std::string bytes = read_test_model(file);
     BuildOptions options;
     options.simplify = false;  // simplified below, to check both sets
     const BuildResult build = build_differential_points(bytes, file, options);
