@@ -1,18 +1,19 @@
 #!/usr/bin/env node
 // Parse + curvature + sizing + simplify time per model, native (g++) against WebAssembly (node),
 // from the core's own stage timings; median of N runs each, both in this one run.
-//   node bench/core_timing.js [--runs 3]
+//   node bench/core_timing.js [--runs 3] [--markdown]
 import { spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
 import { createCoreInstance, loadCore } from '../cli/core_node.js';
+import { fmtNumber, markdownTable } from './markdown_table.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const models = path.join(root, 'tests', 'fixtures', 'models');
 const native = path.join(root, 'build', 'native', 'dp_native');
-const { values } = parseArgs({ options: { runs: { type: 'string', default: '3' } } });
+const { values } = parseArgs({ options: { runs: { type: 'string', default: '3' }, markdown: { type: 'boolean', default: false } } });
 const runs = Number(values.runs);
 
 const cases = [
@@ -65,6 +66,14 @@ for (const c of cases) {
     wasmMB: fresh.HEAP8.length / 2 ** 20 });
 }
 
+if (values.markdown) {
+  process.stdout.write(markdownTable(
+    [{ title: 'model' }, { title: 'DPs', right: true }, { title: 'native ms', right: true }, { title: 'WASM ms', right: true },
+      { title: 'WASM / native', right: true }, { title: 'simplify, WASM / native', right: true }, { title: 'WASM MB', right: true }],
+    rows.map((r) => [r.name, fmtNumber(r.dps), fmtNumber(r.native.total), fmtNumber(r.wasm.total), r.ratio.toFixed(2),
+      r.simplifyRatio.toFixed(2), r.wasmMB.toFixed(0)])));
+  process.exit(0);
+}
 const pad = (s, n) => String(s).padStart(n);
 console.log(`median of ${runs} runs, milliseconds (wall clock); ratio = WASM / native (total, and simplify alone),`);
 console.log('  the median of each back-to-back pair\'s own ratio;');

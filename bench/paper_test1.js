@@ -2,7 +2,7 @@
 // The paper's Test 1 (Kalaiah & Varshney 2003, Table II and Fig. 10) on the teapot: DPs
 // against the splat baselines SP, RP, EP at the same number of primitives (156,800).
 //
-//   node bench/paper_test1.js [model.bpt] [--size WxH] [--frames N] [--rounds R] [--out DIR] [--json]
+//   node bench/paper_test1.js [model.bpt] [--size WxH] [--frames N] [--rounds R] [--out DIR] [--json|--markdown]
 //
 // 1. Builds the teapot (default public/models/teapot.bpt, grid 70 = 156,800 samples) with
 //    the CLI (bin/diffpoints.js) into DIR (default bench/out, ignored by git):
@@ -40,6 +40,7 @@ import { parseArgs } from 'node:util';
 import { startStaticServer, openRenderPage, renderInPage, parseSize, writePNG } from '../cli/render.js';
 import { compareImages } from '../cli/compare.js';
 import { gpuProcessCpuMs } from './gpu_process_time.js';
+import { markdownTable } from './markdown_table.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 
@@ -185,9 +186,10 @@ async function main() {
       rounds: { type: 'string', default: '3' },
       out: { type: 'string', default: path.join(ROOT, 'bench/out') },
       json: { type: 'boolean', default: false },
+      markdown: { type: 'boolean', default: false },
     },
   });
-  const usage = 'usage: node bench/paper_test1.js [model.bpt] [--size WxH] [--frames N] [--rounds R] [--out DIR] [--json]\n';
+  const usage = 'usage: node bench/paper_test1.js [model.bpt] [--size WxH] [--frames N] [--rounds R] [--out DIR] [--json|--markdown]\n';
   if (positionals.length > 1) { process.stderr.write(usage); process.exit(2); }
   const model = path.resolve(positionals[0] ?? path.join(ROOT, 'public/models/teapot.bpt'));
   const [width, height] = parseSize(values.size);
@@ -299,13 +301,12 @@ async function main() {
   const fmtInt = (n) => n.toLocaleString('en-US');
   const header = `Test 1 at ${width}x${height}, up z, double-sided, reference = the patches (${path.basename(model)}); `
     + `frame ms = median of ${rounds} interleaved rounds x ${frames} frames (wall; GPU-process CPU a frame, median over rounds)`;
-  const table = [
-    '| row | primitives | bytes (DP: file; splats: 32 B each, paper) | B/prim | bytes, splats quantised (10 B) | PSNR dB | SSIM | holes (interior) | frame ms, wall | GPU-process CPU ms |',
-    '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|',
-    ...order.map((r) => `| ${r.label} | ${fmtInt(r.primitives)} | ${fmtInt(r.bytes)} | ${(r.bytes / r.primitives).toFixed(2)} | ${fmtInt(r.bytesQuantised)} | `
-      + `${r.quality.psnr.toFixed(2)} | ${r.quality.ssim.toFixed(3)} | ${r.quality.holes} (${r.quality.interiorHoles}) | `
-      + `${r.medianMs.toFixed(0)} | ${r.gpuCpuMs === null ? '' : r.gpuCpuMs.toFixed(0)} |`),
-  ];
+  const table = markdownTable(
+    [{ title: 'row' }, ...['primitives', 'bytes (DP: file; splats: 32 B each, paper)', 'B/prim', 'bytes, splats quantised (10 B)',
+      'PSNR dB', 'SSIM', 'holes (interior)', 'frame ms, wall', 'GPU-process CPU ms'].map((title) => ({ title, right: true }))],
+    order.map((r) => [r.label, fmtInt(r.primitives), fmtInt(r.bytes), (r.bytes / r.primitives).toFixed(2), fmtInt(r.bytesQuantised),
+      r.quality.psnr.toFixed(2), r.quality.ssim.toFixed(3), `${r.quality.holes} (${r.quality.interiorHoles})`,
+      r.medianMs.toFixed(0), r.gpuCpuMs === null ? '' : r.gpuCpuMs.toFixed(0)]));
   const targetLines = targets.map((t) => `- ${t.row}: ${t.target}: ${t.value} — ${t.met ? 'met' : 'NOT met'}`);
 
   const figOrder = [{ label: 'REFERENCE', image: ref },
@@ -329,7 +330,8 @@ async function main() {
   };
   writeFileSync(path.join(outDir, 'test1.json'), JSON.stringify(result, null, 1) + '\n');
   if (values.json) { process.stdout.write(JSON.stringify(result) + '\n'); return; }
-  process.stdout.write(`${header}\n\n${table.join('\n')}\n\nTargets (DP and DP-fit against EP, same 156,800 samples):\n${targetLines.join('\n')}\n\n`
+  if (values.markdown) { process.stdout.write(table); return; }
+  process.stdout.write(`${header}\n\n${table}\nTargets (DP and DP-fit against EP, same 156,800 samples):\n${targetLines.join('\n')}\n\n`
     + `Bytes: ${result.bytesNote}.\n`
     + `Figure: ${figFile} — left to right reference | DP | DP-fit | EP | RP | SP; top whole frames (half size), bottom the crop `
     + `${crop.join(',')} (x,y,w,h; where DP, DP-fit and EP differ most from the reference) enlarged.\n`

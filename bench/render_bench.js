@@ -5,6 +5,8 @@
 //   node bench/render_bench.js <file.dp|scene> --quality [--model mesh|patches] [--out DIR] ...
 //        renders the reference and each configuration (default dp, dp-exact, sp, rp, ep) once
 //        and prints PSNR / SSIM / holes against the reference (cli/compare.js)
+//   --markdown prints either as one markdown table row per input under a header, a column
+//        a configuration (docs/RENDERING.md's tables)
 // Without --config it times whole frames of DP (deferred, exact, forward) against the
 // splats, and the DP rectangles alone (pass 1) on each drawing path against the cheapest
 // way to draw them: a precomputed mesh of their corners (baselineQuads). Each round draws every configuration F frames in turn. Prints the
@@ -17,6 +19,7 @@ import { parseArgs } from 'node:util';
 import { startStaticServer, openRenderPage, isSceneName, parseSize, renderJobs, writePNG } from '../cli/render.js';
 import { compareImages } from '../cli/compare.js';
 import { gpuProcessCpuMs } from './gpu_process_time.js';
+import { fmtNumber, markdownTable } from './markdown_table.js';
 
 const DEFAULT_CONFIGS = [
   // whole frames
@@ -55,13 +58,14 @@ const { values, positionals } = parseArgs({
     up: { type: 'string', default: 'y' },
     'double-sided': { type: 'boolean', default: false },
     json: { type: 'boolean', default: false },
+    markdown: { type: 'boolean', default: false },
     quality: { type: 'boolean', default: false },
     model: { type: 'string' },
     out: { type: 'string' },
   },
 });
 if (positionals.length !== 1) {
-  process.stderr.write('usage: node bench/render_bench.js <file.dp|scene> [--size WxH] [--rounds N] [--frames F] [--view az,el,dist] [--up y|z] [--double-sided] [--config k=v,...]... [--json]\n');
+  process.stderr.write('usage: node bench/render_bench.js <file.dp|scene> [--size WxH] [--rounds N] [--frames F] [--view az,el,dist] [--up y|z] [--double-sided] [--config k=v,...]... [--quality [--model M] [--out DIR]] [--json|--markdown]\n');
   process.exit(2);
 }
 const input = positionals[0];
@@ -88,7 +92,11 @@ if (values.quality) {
     if (values.out) await writePNG(path.join(values.out, `${i}_${configs[i].params.mode}.png`), width, height, res[i + 1].rgba);
   }
   if (values.json) process.stdout.write(JSON.stringify({ input, width, height, rows: rows.map((r) => ({ ...r, psnr: Number.isFinite(r.psnr) ? r.psnr : 'inf' })) }) + '\n');
-  else {
+  else if (values.markdown) {
+    const psnr = (r) => (Number.isFinite(r.psnr) ? r.psnr.toFixed(2) : 'inf');
+    process.stdout.write(markdownTable([{ title: 'scene (primitives)' }, ...rows.map((r) => ({ title: r.config }))],
+      [[`${input} (${fmtNumber(rows[0]?.primitives ?? 0)})`, ...rows.map((r) => `${psnr(r)} / ${r.ssim.toFixed(3)} / ${r.holes}${r.holes ? ` (${r.interiorHoles})` : ''}`)]]));
+  } else {
     process.stdout.write(`${input} at ${width}x${height}, ${rows[0]?.primitives} primitives, against the reference\n`);
     for (const r of rows) {
       process.stdout.write(`${r.config.padEnd(40)} PSNR ${r.psnr.toFixed(2).padStart(6)} dB   SSIM ${r.ssim.toFixed(3)}   holes ${r.holes} (interior ${r.interiorHoles})   extra ${r.extra}\n`);
@@ -121,7 +129,11 @@ try {
     gpuCpuMs: cpu[i].length ? med(cpu[i]) : null, primitives: stats[i].primitives, stats: stats[i],
   }));
   if (values.json) process.stdout.write(JSON.stringify({ input, width, height, rounds, rows }) + '\n');
-  else {
+  else if (values.markdown) {
+    const cell = (r) => (r.gpuCpuMs === null ? `${r.medianMs.toFixed(0)} (wall)` : r.gpuCpuMs.toFixed(0));
+    process.stdout.write(markdownTable([{ title: 'scene (primitives)' }, ...rows.map((r) => ({ title: r.config, right: true }))],
+      [[`${input} (${fmtNumber(rows[0]?.primitives ?? 0)})`, ...rows.map(cell)]]));
+  } else {
     process.stdout.write(`${input} at ${width}x${height}, ${rows[0]?.primitives} primitives, ${rounds} interleaved rounds (wall ms; GPU-process CPU ms a frame, median)\n`);
     for (const r of rows) {
       const c = r.gpuCpuMs === null ? '' : `   cpu ${r.gpuCpuMs.toFixed(0).padStart(6)} ms`;

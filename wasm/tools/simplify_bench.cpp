@@ -2,7 +2,7 @@
 // simplification, hole-freeness before and after (dense true-surface samples that no
 // rectangle covers), the time of each stage and the peak memory.
 //   simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] [--ring R]
-//                  [--repeat K] [--fit] [--winding] <model>...
+//                  [--repeat K] [--fit] [--winding] [--markdown] <model>...
 // Parametric models are simplified twice: from 8 (ring 1) and from 24 (ring 2) initial grid
 // neighbours, or only from ring R with --ring; meshes from the one-ring. Stage times are the
 // thread's CPU time, which a busy machine inflates less than wall time; the simplify stage
@@ -13,7 +13,8 @@
 // time (wall time, from the build's own stage clock).
 // Mesh samples face their triangle's winding, except on triangles folded back against their
 // vertices, which face their vertices' side; --winding counts those by winding too
-// (coverage.h, SampleSide).
+// (coverage.h, SampleSide). --markdown prints the coverage rows, then the fit rows, as the
+// markdown tables of docs/PARAMETERS.md.
 #include <sys/resource.h>
 #include <time.h>
 
@@ -25,6 +26,7 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "build_pipeline.h"
 #include "coverage.h"
@@ -38,6 +40,25 @@ namespace {
 
 // Dense samples per patch side, relative to the build grid.
 constexpr int kDenseFactor = 3;
+
+bool markdown = false;
+std::vector<std::string> markdown_fit_rows;  // printed after the coverage table
+
+// 1234567 → "1,234,567"
+std::string grouped(size_t n) {
+  std::string digits = std::to_string(n), out;
+  for (size_t i = 0; i < digits.size(); ++i) {
+    if (i && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+std::string format(const char* fmt, double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
+}
 
 double cpu_ms() {
   timespec t{};
@@ -92,10 +113,18 @@ void bench_fit(const std::string& bytes, const std::string& name, dp::BuildOptio
     const dp::BuildResult plain = simplified ? dp::build_differential_points(bytes, name, options) : all;
     options.fit = true;
     const dp::BuildResult fitted = dp::build_differential_points(bytes, name, options);
-    std::printf("  fit %-13s %8zu %8zu %8.2fx %9zu %7zu %7zu %9.0f\n", simplified ? "simplified" : "all samples",
-                plain.dps.size(), fitted.dps.size(), rectangle_area(plain.dps) / rectangle_area(fitted.dps),
-                dense.size(), dp::uncovered_samples(plain.dps, dense).size(),
-                dp::uncovered_samples(fitted.dps, dense).size(), stage_ms(fitted, "fit"));
+    const double area_ratio = rectangle_area(plain.dps) / rectangle_area(fitted.dps);
+    const size_t holes = dp::uncovered_samples(plain.dps, dense).size();
+    const size_t holes_fitted = dp::uncovered_samples(fitted.dps, dense).size();
+    if (markdown)
+      markdown_fit_rows.push_back("| " + name + (simplified ? ", simplified" : ", all samples") + " | " +
+                                  grouped(plain.dps.size()) + " | " + grouped(fitted.dps.size()) + " | " +
+                                  format("%.2f", area_ratio) + "× | " + grouped(holes) + " / " +
+                                  grouped(holes_fitted) + " | " + format("%.0f", stage_ms(fitted, "fit")) + " |");
+    else
+      std::printf("  fit %-13s %8zu %8zu %8.2fx %9zu %7zu %7zu %9.0f\n", simplified ? "simplified" : "all samples",
+                  plain.dps.size(), fitted.dps.size(), area_ratio, dense.size(), holes, holes_fitted,
+                  stage_ms(fitted, "fit"));
     std::fflush(stdout);
   }
 }
@@ -147,11 +176,18 @@ void bench(const std::string& path, const dp::BuildOptions& options, double shri
     std::vector<size_t> opened;  // uncovered only after simplification
     std::set_difference(holes_after.begin(), holes_after.end(), holes_before.begin(), holes_before.end(),
                         std::back_inserter(opened));
-    std::printf("%-19s %-6s %8zu %8zu %6.2fx %9zu %7zu %7zu %7zu %9.0f %8.0f %8.0f %7.0f\n",
-                name.c_str(), parametric ? (ring == 1 ? "8" : "24") : "1-ring", build.dps.size(),
-                kept.size(), double(build.dps.size()) / double(kept.size()), dense.size(),
-                holes_before.size(), holes_after.size(), opened.size(), build_ms, simplify_ms,
-                coverage_ms, peak_rss_mb());
+    if (markdown)
+      std::printf("| %s%s | %s | %s | %.2f× | %s | %s / %s |\n", name.c_str(),
+                  parametric ? (ring == 1 ? ", 8 neighbours" : ", 24 neighbours") : "", grouped(build.dps.size()).c_str(),
+                  grouped(kept.size()).c_str(), double(build.dps.size()) / double(kept.size()),
+                  grouped(dense.size()).c_str(), grouped(holes_before.size()).c_str(),
+                  grouped(holes_after.size()).c_str());
+    else
+      std::printf("%-19s %-6s %8zu %8zu %6.2fx %9zu %7zu %7zu %7zu %9.0f %8.0f %8.0f %7.0f\n",
+                  name.c_str(), parametric ? (ring == 1 ? "8" : "24") : "1-ring", build.dps.size(),
+                  kept.size(), double(build.dps.size()) / double(kept.size()), dense.size(),
+                  holes_before.size(), holes_after.size(), opened.size(), build_ms, simplify_ms,
+                  coverage_ms, peak_rss_mb());
     std::fflush(stdout);
   }
   if (fit) bench_fit(bytes, name, options, build, dense);
@@ -178,6 +214,7 @@ int main(int argc, char** argv) {
     else if (arg == "--repeat" && has_value) repeat = std::max(1, std::atoi(argv[++i]));
     else if (arg == "--fit") fit = true;
     else if (arg == "--winding") side = dp::SampleSide::kWinding;
+    else if (arg == "--markdown") markdown = true;
     else if (arg.rfind("--", 0) == 0) {
       std::fprintf(stderr, "simplify_bench: unknown flag %s\n", arg.c_str());
       return 2;
@@ -185,21 +222,27 @@ int main(int argc, char** argv) {
   }
   if (models.empty()) {
     std::fprintf(stderr, "usage: simplify_bench [--grid N] [--eps E] [--delta-fraction F] [--shrink S] "
-                         "[--ring R] [--repeat K] [--fit] [--winding] <model>...\n");
+                         "[--ring R] [--repeat K] [--fit] [--winding] [--markdown] <model>...\n");
     return 2;
   }
-  std::printf("eps %g, delta %g x bbox diagonal, grid %d, shrink %g; holes: dense samples no "
-              "rectangle covers, before / after / only after (mesh samples facing %s); "
-              "ms: thread CPU time\n",
-              options.eps, options.delta_fraction, options.grid, shrink,
-              side == dp::SampleSide::kUnfolded ? "their winding, folded faces their vertices"
-                                               : "their winding");
-  std::printf("%-19s %-6s %8s %8s %7s %9s %7s %7s %7s %9s %8s %8s %7s\n", "model", "N(p)", "samples",
-              "kept", "ratio", "dense", "holes0", "holes1", "opened", "build_ms", "simp_ms", "cov_ms",
-              "peakMB");
-  if (fit)
-    std::printf("  fit %-13s %8s %8s %9s %9s %7s %7s %9s\n", "build", "DPs", "fitted", "area", "dense",
-                "holes", "fitted", "fit_ms");
+  if (markdown)
+    std::printf("| model | samples | after simplification | ratio | dense samples | uncovered before / after%s |\n"
+                "|---|---:|---:|---:|---:|---|\n",
+                side == dp::SampleSide::kWinding ? " (by winding)" : "");
+  else {
+    std::printf("eps %g, delta %g x bbox diagonal, grid %d, shrink %g; holes: dense samples no "
+                "rectangle covers, before / after / only after (mesh samples facing %s); "
+                "ms: thread CPU time\n",
+                options.eps, options.delta_fraction, options.grid, shrink,
+                side == dp::SampleSide::kUnfolded ? "their winding, folded faces their vertices"
+                                                 : "their winding");
+    std::printf("%-19s %-6s %8s %8s %7s %9s %7s %7s %7s %9s %8s %8s %7s\n", "model", "N(p)", "samples",
+                "kept", "ratio", "dense", "holes0", "holes1", "opened", "build_ms", "simp_ms", "cov_ms",
+                "peakMB");
+    if (fit)
+      std::printf("  fit %-13s %8s %8s %9s %9s %7s %7s %9s\n", "build", "DPs", "fitted", "area", "dense",
+                  "holes", "fitted", "fit_ms");
+  }
   int status = 0;
   for (const std::string& model : models) {
     try {
@@ -208,6 +251,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", e.what());
       status = 1;
     }
+  }
+  if (markdown && fit) {
+    std::printf("\n| build | DPs | DPs, fitted | area ratio | uncovered before / after fit | fit ms |\n"
+                "|---|---:|---:|---:|---|---:|\n");
+    for (const std::string& row : markdown_fit_rows) std::printf("%s\n", row.c_str());
   }
   return status;
 }
