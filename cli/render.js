@@ -1,68 +1,72 @@
-// `diffpoints render <file.dp|scene> -o out.png [--mode M] [--size WxH] [--view az,el,dist]
+// `diffpoints render <file.dp|model|scene> -o out.png [--mode M] [--size WxH] [--view az,el,dist]
 //   [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading S] [--tent T] [--no-clip]
 //   [--path P] [--frames N] [--scale N] [--json]`   (docs/RENDERING.md)
 // Draws one frame in headless Chromium (SwiftShader WebGL2 unless a GPU is there) through
-// web/render/render_page.html, served from this checkout by a static server on
-// 127.0.0.1 (ephemeral port), and writes it as a PNG. A scene may be a .dp file or an
-// analytic test scene: sphere[:N][,eps=E], torus[:UxV][,eps=E].
+// web/render/render_page.html, served as the app serves it (server/static_files.js) on
+// 127.0.0.1 (ephemeral port), and writes it as a PNG. A scene may be a .dp file, a model
+// (built by the core first, as `diffpoints build` would) or an analytic test scene:
+// sphere[:N][,eps=E], torus[:UxV][,eps=E].
 import { createServer } from 'node:http';
-import { readFile, stat, writeFile } from 'node:fs/promises';
+import { mkdir, mkdtemp, open, rm, stat, symlink, writeFile } from 'node:fs/promises';
 import { existsSync } from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
-import { UsageError, parseNumber } from './args.js';
+import { APP_MOUNTS } from '../server/app_server.js';
+import { CompressionCache } from '../server/compression.js';
+import { serveStatic } from '../server/static_files.js';
+import { MODES } from '../web/render/render_modes.js';
+import { callCore } from './core_node.js';
+import { UsageError, parseNumber, readInput } from './args.js';
 
 export const renderUsage =
-  'diffpoints render <file.dp|sphere[:N]|torus[:UxV]> -o <out.png> [--mode dp|dp-exact|sp|rp|ep|reference|wireframe|ku|kv|mean|gauss|rho] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--scale N] [--json]';
-
-export const MODES = ['dp', 'dp-exact', 'sp', 'rp', 'ep', 'reference', 'wireframe', 'ku', 'kv', 'mean', 'gauss', 'rho'];
-
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const MIME = {
-  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
-  '.json': 'application/json', '.glsl': 'text/plain; charset=utf-8', '.vert': 'text/plain; charset=utf-8',
-  '.frag': 'text/plain; charset=utf-8', '.wasm': 'application/wasm', '.css': 'text/css',
-};
+  `diffpoints render <file.dp|model|sphere[:N]|torus[:UxV]> -o <out.png> [--mode ${MODES.join('|')}] [--size WxH] [--view az,el[,dist]] [--up y|z] [--model mesh.obj|.ply|.bpt] [--double-sided] [--shading deferred|forward|prepass] [--tent T] [--no-clip] [--path indexed|nonindexed|instanced:K|attributes] [--frames N] [--scale N] [--json]`;
 
 export const CHROMIUM_ARGS = ['--no-sandbox', '--headless=new', '--use-gl=angle', '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'];
 
+const INPUT_PREFIX = '/__input/';
+
 /**
- * A static server of the checkout on 127.0.0.1 (ephemeral port). `extra` maps URL paths
- * (e.g. '/__input/scene.dp') to files outside the tree. Returns { url, close }.
+ * The app's static files (server/app_server.js APP_MOUNTS) on 127.0.0.1 (ephemeral port),
+ * the render page at /render/render_page.html. `extra` maps URL paths under /__input/
+ * (e.g. '/__input/0/scene.dp') to files elsewhere: links to them in a folder of their own
+ * are mounted there, so nothing beside them is served. Returns { url, close }.
  */
 export async function startStaticServer(extra = {}) {
-  const server = createServer(async (req, res) => {
-    try {
-      const url = new URL(req.url, 'http://x');
-      let file = extra[decodeURIComponent(url.pathname)];
-      if (!file) {
-        const rel = path.normalize(decodeURIComponent(url.pathname)).replace(/^([/\\])+/, '');
-        file = path.join(ROOT, rel);
-        if (!file.startsWith(ROOT + path.sep)) throw Object.assign(new Error('outside'), { status: 403 });
-      }
-      const info = await stat(file).catch(() => null);
-      if (!info || !info.isFile()) throw Object.assign(new Error('not found'), { status: 404 });
-      const body = await readFile(file);
-      res.writeHead(200, {
-        'content-type': MIME[path.extname(file)] ?? 'application/octet-stream',
-        'content-length': body.length,
-        'cache-control': 'no-store',
-      });
-      res.end(body);
-    } catch (e) {
-      res.writeHead(e.status ?? 500, { 'content-type': 'text/plain' });
-      res.end(String(e.message));
-    }
+  const inputs = await mkdtemp(path.join(os.tmpdir(), 'diffpoints-render-'));
+  for (const [urlPath, file] of Object.entries(extra)) {
+    if (!urlPath.startsWith(INPUT_PREFIX)) throw new Error(`${urlPath}: render inputs are served under ${INPUT_PREFIX}`);
+    const link = path.join(inputs, ...urlPath.slice(INPUT_PREFIX.length).split('/'));
+    await mkdir(path.dirname(link), { recursive: true });
+    await symlink(path.resolve(file), link);
+  }
+  const mounts = [[INPUT_PREFIX, inputs], ...APP_MOUNTS];
+  const cache = new CompressionCache();
+  const server = createServer((req, res) => {
+    serveStatic(mounts, req.url.split('?', 1)[0], req, res, cache).then((served) => {
+      if (!served) res.writeHead(404, { 'content-type': 'text/plain' }).end('not found\n');
+    }, (e) => {
+      if (res.headersSent) res.destroy();
+      else res.writeHead(500, { 'content-type': 'text/plain' }).end(String(e.message));
+    });
   });
-  await new Promise((resolve, reject) => {
-    server.once('error', reject);
-    server.listen(0, '127.0.0.1', resolve);
-  });
+  try {
+    await new Promise((resolve, reject) => {
+      server.once('error', reject);
+      server.listen(0, '127.0.0.1', resolve);
+    });
+  } catch (e) {
+    await rm(inputs, { recursive: true, force: true });
+    throw e;
+  }
   const { port } = server.address();
-  return { url: `http://127.0.0.1:${port}`, close: () => new Promise((r) => server.close(r)) };
+  const close = async () => {
+    await new Promise((r) => server.close(r));
+    await rm(inputs, { recursive: true, force: true });
+  };
+  return { url: `http://127.0.0.1:${port}`, close };
 }
 
 export function chromiumPath() {
@@ -81,7 +85,7 @@ export async function openRenderPage(serverUrl, { args = CHROMIUM_ARGS } = {}) {
     const errors = [];
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text()); });
-    await page.goto(`${serverUrl}/web/render/render_page.html`);
+    await page.goto(`${serverUrl}/render/render_page.html`);
     await page.waitForFunction(() => window.dpReady === true, null, { timeout: 30000 }).catch(() => {
       throw new Error(`the render page did not load: ${errors.join('; ') || 'timeout'}`);
     });
@@ -164,6 +168,22 @@ export async function renderJobs(jobs) {
   }
 }
 
+const DP_MAGIC = 'DPTS'; // docs/FORMAT.md
+
+// 'scene' (analytic), 'dp' (by its magic) or 'model' (anything else: the core reads it).
+async function inputKind(input) {
+  if (isSceneName(input) && !existsSync(input)) return 'scene';
+  const info = await stat(input).catch(() => null);
+  if (!info || !info.isFile()) throw new Error(`${input}: cannot read (no such file)`);
+  const f = await open(input, 'r');
+  try {
+    const { buffer, bytesRead } = await f.read(Buffer.alloc(4), 0, 4, 0);
+    return bytesRead === 4 && buffer.toString('latin1') === DP_MAGIC ? 'dp' : 'model';
+  } finally {
+    await f.close();
+  }
+}
+
 export async function renderCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
@@ -195,10 +215,6 @@ export async function renderCommand(argv) {
   if (values.path !== undefined && !/^(indexed|nonindexed|attributes|instanced:[1-9][0-9]*)$/.test(values.path)) {
     throw new UsageError(`--path must be indexed, nonindexed, attributes or instanced:K, got '${values.path}'`);
   }
-  if (values.mode === 'reference' && !values.model && !isSceneName(positionals[0])) {
-    throw new UsageError('--mode reference needs --model (the mesh or patches the DPs were built from)');
-  }
-  const input = positionals[0];
   if (!MODES.includes(values.mode)) throw new UsageError(`--mode must be one of ${MODES.join(' ')}, got '${values.mode}'`);
   // --scale N: N times the pixels of --size, the same framing (a high-resolution still)
   const scale = parseNumber('--scale', values.scale, { integer: true });
@@ -211,30 +227,49 @@ export async function renderCommand(argv) {
     const { parseView } = await import('../web/render/view.js');
     try { parseView(values.view); } catch (e) { throw new UsageError(e.message); }
   }
-  if (!isSceneName(input) || existsSync(input)) {
-    const info = await stat(input).catch(() => null);
-    if (!info || !info.isFile()) throw new Error(`${input}: cannot read (no such file)`);
+  let input = positionals[0], model = values.model;
+  const kind = await inputKind(input);
+  if (kind === 'model' && model) throw new UsageError(`${input} is a model already: --model is for a .dp file's source`);
+  if (kind === 'dp' && values.mode === 'reference' && !model) {
+    throw new UsageError('--mode reference of a .dp file needs --model (the mesh or patches it was built from)');
   }
-  if (values.model) {
-    const info = await stat(values.model).catch(() => null);
-    if (!info || !info.isFile()) throw new Error(`${values.model}: cannot read (no such file)`);
+  if (model) {
+    const info = await stat(model).catch(() => null);
+    if (!info || !info.isFile()) throw new Error(`${model}: cannot read (no such file)`);
   }
-  const [res] = await renderJobs([{
-    input, model: values.model, mode: values.mode, width, height, view: values.view, frames, path: values.path,
-    doubleSided: values['double-sided'], up: values.up, shading: values.shading, tent,
-    clip: values['no-clip'] ? false : undefined,
-  }]);
-  await writePNG(values.output, width, height, res.rgba, {
-    Software: 'diffpoints render',
-    'diffpoints:render': JSON.stringify({ input: path.basename(input), mode: values.mode, size: values.size, scale, view: values.view ?? null, up: values.up, primitives: res.stats.primitives }),
-  });
-  const report = {
-    output: values.output, mode: values.mode, width, height, scale, primitives: res.stats.primitives,
-    medianFrameMs: res.medianFrameMs, frameMs: res.frameMs, stats: res.stats, renderer: res.renderer,
-  };
-  if (values.json) process.stdout.write(JSON.stringify(report) + '\n');
-  else {
-    const ft = res.medianFrameMs === null ? '' : `, median frame ${res.medianFrameMs.toFixed(1)} ms (${frames} timed)`;
-    process.stdout.write(`${values.output}: ${values.mode}, ${res.stats.primitives} primitives, ${width}x${height}${ft}\n`);
+  let built = null;
+  try {
+    if (kind === 'model') {
+      // The core reads the model as `diffpoints build` does: its DPs frame the view and give
+      // the colours (and in the other modes are what is drawn), so a reference render and
+      // a DP render of one model line up pixel for pixel. The reference needs no simplification.
+      built = await mkdtemp(path.join(os.tmpdir(), 'diffpoints-render-build-'));
+      const { file } = await callCore('build', await readInput(input), input, { simplify: values.mode !== 'reference' }, undefined);
+      const dp = path.join(built, 'scene.dp');
+      await writeFile(dp, file);
+      if (values.mode === 'reference') model = input;
+      input = dp;
+    }
+    const [res] = await renderJobs([{
+      input, model, mode: values.mode, width, height, view: values.view, frames, path: values.path,
+      doubleSided: values['double-sided'], up: values.up, shading: values.shading, tent,
+      clip: values['no-clip'] ? false : undefined,
+    }]);
+    await writePNG(values.output, width, height, res.rgba, {
+      Software: 'diffpoints render',
+      'diffpoints:render': JSON.stringify({ input: path.basename(positionals[0]), mode: values.mode, size: values.size, scale, view: values.view ?? null, up: values.up, primitives: res.stats.primitives }),
+    });
+    const report = {
+      output: values.output, mode: values.mode, width, height, scale, primitives: res.stats.primitives,
+      medianFrameMs: res.medianFrameMs, frameMs: res.frameMs, stats: res.stats, renderer: res.renderer,
+    };
+    if (values.json) process.stdout.write(JSON.stringify(report) + '\n');
+    else {
+      const ft = res.medianFrameMs === null ? '' : `, median frame ${res.medianFrameMs.toFixed(1)} ms (${frames} timed)`;
+      const what = values.mode === 'reference' ? `${res.stats.triangles} triangles` : `${res.stats.primitives} primitives`;
+      process.stdout.write(`${values.output}: ${values.mode}, ${what}, ${width}x${height}${ft}\n`);
+    }
+  } finally {
+    if (built) await rm(built, { recursive: true, force: true });
   }
 }

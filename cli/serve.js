@@ -1,5 +1,7 @@
 // `diffpoints serve [--host 127.0.0.1] [--port 8080] [--store DIR|s3://bucket/prefix] [--max-upload-mb N]
-//   [--upload-budget-mb N] [--upload-timeout-s N] [--min-upload-rate-kb N]`
+//   [--upload-budget-mb N] [--upload-timeout-s N] [--min-upload-rate-kb N] [--json]`
+// Prints where it serves once listening (with --json: { url, host, port, store }, so a
+// script that asked for --port 0 learns the port).
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
@@ -8,7 +10,7 @@ import { openSceneStore } from '../server/scene_store.js';
 import { UsageError, parseNumber } from './args.js';
 
 export const serveUsage = 'diffpoints serve [--host 127.0.0.1] [--port 8080] [--store DIR|s3://bucket/prefix] [--max-upload-mb 64] '
-  + '[--upload-budget-mb 256] [--upload-timeout-s 300] [--min-upload-rate-kb 4]';
+  + '[--upload-budget-mb 256] [--upload-timeout-s 300] [--min-upload-rate-kb 4] [--json]';
 
 // Inside the checkout, so `npm start` from any directory finds the same scenes; the
 // store writes its own .gitignore.
@@ -33,6 +35,7 @@ export async function serveCommand(argv) {
       'upload-budget-mb': { type: 'string', default: String(UPLOAD_DEFAULTS.uploadBudgetBytes / MiB) },
       'upload-timeout-s': { type: 'string', default: String(UPLOAD_DEFAULTS.uploadTimeoutMs / 1000) },
       'min-upload-rate-kb': { type: 'string', default: String(UPLOAD_DEFAULTS.minUploadBytesPerSecond / 1024) },
+      json: { type: 'boolean', default: false },
     },
   });
   if (positionals.length) throw new UsageError(serveUsage);
@@ -56,7 +59,9 @@ export async function serveCommand(argv) {
     server.listen(port, values.host, resolve);
   });
   const { port: bound } = server.address();
-  process.stdout.write(`diffpoints: serving http://${values.host}:${bound}/ (scenes in ${store.description})\n`);
+  const url = `http://${values.host}:${bound}/`;
+  if (values.json) process.stdout.write(JSON.stringify({ url, host: values.host, port: bound, store: store.description }) + '\n');
+  else process.stdout.write(`diffpoints: serving ${url} (scenes in ${store.description})\n`);
   await new Promise((resolve) => {
     const stop = () => server.close(resolve);
     process.once('SIGINT', stop);

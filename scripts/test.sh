@@ -3,6 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+source scripts/node_path.sh
 echo "== native unit tests (ctest)"
 ctest --test-dir build/native --output-on-failure -j2
 echo "== decoders and readers under AddressSanitizer + UBSan"
@@ -10,6 +11,8 @@ cmake -S wasm -B build/native-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -D
 cmake --build build/native-asan --target dpcore_tests
 build/native-asan/dpcore_tests --gtest_brief=1 --gtest_filter='DpFile*:DpCodec*:MeshReader*:PatchReader*'
 echo "== node tests (WebAssembly core, CLI, server)"
-node --test --test-concurrency=1 tests/
+# The files by glob, not the directory: node 22 takes a directory for a module to run.
+shopt -s globstar
+node --test --test-concurrency=1 tests/**/*.test.js
 echo "== screenshot tests (Playwright on SwiftShader; baselines in tests/screenshots/__snapshots__)"
 npx --no-install playwright test --reporter=list

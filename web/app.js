@@ -7,7 +7,8 @@
 // app/share.js + app/url_state.js (links), app/snapshot.js (PNGs, the share thumbnail),
 // app/up_axis.js (the first view), app/layout.js (narrow screens).
 import { CoreClient } from './core_client.js';
-import { Viewer, ALL_MODES, BASELINES, MODE_LABELS } from './app/viewer.js';
+import { Viewer, BASELINES, MODE_LABELS } from './app/viewer.js';
+import { MODES } from './render/render_modes.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
 import { readInput, ACCEPT, parseReference } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
@@ -40,7 +41,7 @@ const viewer = new Viewer($('viewport'), {
   onStats: () => renderStats(),
   onError: (m) => { showMessage(m, true); showViewportMessage(m, true); },
 });
-const hashState = decodeHash(location.hash, { modes: ALL_MODES, baselines: BASELINES });
+const hashState = decodeHash(location.hash, { modes: MODES, baselines: BASELINES });
 let panel = null;
 
 function buildOptions() {
@@ -511,14 +512,15 @@ if (!viewer.ok) {
   } catch (e) {
     showMessage(e.message, true);
   }
-  if (hashState.ignored.length) showMessage(`ignored malformed link parameters: ${hashState.ignored.join(', ')}`, true);
+  const linkWarning = hashState.ignored.length ? `ignored malformed link parameters: ${hashState.ignored.join(', ')}` : '';
+  if (linkWarning) showMessage(linkWarning, true);
   panel.refresh();
   updateBuildable();
   const id = sceneIdFrom(location.search);
   showViewportMessage('loading the scene…');
   if (id === '') {
     showViewportMessage('this link names no valid scene (?scene=<id>)', true);
-    showMessage('bad ?scene= parameter', true);
+    showMessage(['bad ?scene= parameter', linkWarning].filter(Boolean).join('; '), true);
   } else if (id) {
     streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id });
   } else {

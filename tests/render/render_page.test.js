@@ -3,15 +3,13 @@
 // normal map against eq. 11 per pixel, deferred against forward shading; and the CLI.
 import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
 import { renderJobs, startStaticServer, openRenderPage, renderInPage } from '../../cli/render.js';
 import { compareImages } from '../../cli/compare.js';
-import { run, tempDir } from '../cli_helpers.js';
+import { run, models, tempDir } from '../cli_helpers.js';
 
 const W = 320, H = 240;
-const haveChromium = existsSync(process.env.CHROMIUM_PATH || '/usr/bin/chromium');
-const skip = !haveChromium && 'Chromium is not installed';
 let res = {};
 
 const jobs = {
@@ -32,7 +30,6 @@ const jobs = {
 };
 
 before(async () => {
-  if (skip) return;
   const names = Object.keys(jobs);
   const out = await renderJobs(names.map((n) => ({ width: W, height: H, frames: 1, ...jobs[n] })));
   names.forEach((n, i) => { res[n] = { width: W, height: H, data: out[i].rgba, stats: out[i].stats, ms: out[i].medianFrameMs }; });
@@ -40,7 +37,7 @@ before(async () => {
 
 const cmp = (a, b) => compareImages(res[a], res[b]);
 
-test('DP sphere against the analytic sphere: PSNR, and no holes', { skip }, () => {
+test('DP sphere against the analytic sphere: PSNR, and no holes', () => {
   const r = cmp('sphereDP', 'sphereRef');
   assert.equal(r.holes, 0);
   assert.ok(r.psnr > 27, `PSNR ${r.psnr}`); // measured 29.9 dB
@@ -51,26 +48,26 @@ test('DP sphere against the analytic sphere: PSNR, and no holes', { skip }, () =
   assert.ok(n.psnr > 22 && n.extra > r.extra, `PSNR ${n.psnr}`); // measured 23.5 dB
 });
 
-test('at equal primitive count DPs beat the elliptical splats by more than 3 dB', { skip }, () => {
+test('at equal primitive count DPs beat the elliptical splats by more than 3 dB', () => {
   const sphere = cmp('sphereDP', 'sphereRef').psnr - cmp('sphereEP', 'sphereRef').psnr;
   const torus = cmp('torusDP', 'torusRef').psnr - cmp('torusEP', 'torusRef').psnr;
   assert.ok(sphere > 3, `sphere: DP − EP = ${sphere} dB`); // measured 6.8
   assert.ok(torus > 3, `torus: DP − EP = ${torus} dB`); // measured 11.3
 });
 
-test('the normal maps shade like eq. 11 evaluated per pixel (dp vs dp-exact)', { skip }, () => {
+test('the normal maps shade like eq. 11 evaluated per pixel (dp vs dp-exact)', () => {
   const r = cmp('sphereDP', 'sphereExact');
   assert.equal(r.holes + r.extra, 0);
   assert.ok(r.psnr > 40, `PSNR ${r.psnr}`);
 });
 
-test('deferred shading reproduces forward shading (z-buffer selection, tent 0)', { skip }, () => {
+test('deferred shading reproduces forward shading (z-buffer selection, tent 0)', () => {
   const r = cmp('sphereDeferredZ', 'sphereForward');
   assert.equal(r.holes + r.extra, 0);
   assert.ok(r.psnr > 40, `PSNR ${r.psnr}`);
 });
 
-test('splats cover the torus without holes; every mode draws the same silhouette region', { skip }, () => {
+test('splats cover the torus without holes; every mode draws the same silhouette region', () => {
   for (const m of ['torusSP', 'torusRP', 'torusEP', 'torusDP', 'torusWire', 'torusRho']) {
     const r = cmp(m, 'torusRef');
     assert.equal(r.interiorHoles, 0, m);
@@ -78,7 +75,7 @@ test('splats cover the torus without holes; every mode draws the same silhouette
   }
 });
 
-test('CLI: render writes a PNG, compare reads two and reports JSON', { skip }, () => {
+test('CLI: render writes a PNG, compare reads two and reports JSON', () => {
   const dir = tempDir();
   const a = path.join(dir, 'a.png'), b = path.join(dir, 'b.png');
   let r = run(['render', 'sphere:300', '-o', a, '--size', '96x72', '--frames', '1', '--json']);
@@ -97,11 +94,84 @@ test('CLI: render writes a PNG, compare reads two and reports JSON', { skip }, (
   assert.equal(run(['compare', a]).code, 2);
 });
 
+test('CLI: render <model> --mode reference draws the model, framed as its .dp', () => {
+  const dir = tempDir();
+  const spot = path.join(models, 'spot.obj');
+  const size = ['--size', '120x90', '--frames', '0'];
+  const own = path.join(dir, 'own.png'), viaDP = path.join(dir, 'via.png'), dp = path.join(dir, 'dp.png');
+  let r = run(['render', spot, '-o', own, '--mode', 'reference', '--json', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  const report = JSON.parse(r.stdout);
+  assert.equal(report.mode, 'reference');
+  assert.equal(report.stats.triangles, 5856);
+  // the same pixels as the .dp built from it with the model beside it
+  const file = path.join(dir, 'spot.dp');
+  assert.equal(run(['build', spot, '--no-simplify', '-o', file]).code, 0);
+  r = run(['render', file, '--model', spot, '-o', viaDP, '--mode', 'reference', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  assert.ok(readFileSync(own).equals(readFileSync(viaDP)), 'a model renders as its .dp with --model');
+  // any mode takes the model: its DPs, built as `diffpoints build` would, cover it
+  r = run(['render', spot, '-o', dp, '--json', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  assert.equal(JSON.parse(r.stdout).mode, 'dp');
+  const c = JSON.parse(run(['compare', dp, own, '--json']).stdout);
+  assert.ok(c.referencePixels > 0.1 * 120 * 90, String(c.referencePixels));
+  assert.ok(c.holes < 0.01 * c.referencePixels, `${c.holes} holes`);
+  assert.equal(run(['render', spot, '--model', spot, '-o', dp]).code, 2, 'a model needs no --model');
+  assert.equal(run(['render', file, '-o', dp, '--mode', 'reference']).code, 2, 'a .dp needs its --model for the reference');
+});
+
+// Two open surfaces, each seen from its concave side (all back faces) and from its convex
+// side: a bowl (a triangulated hemisphere, wound and oriented outwards) from above and
+// below, and a dish (one bicubic Bézier patch, z = (x² + y²) / 2, whose n = Su × Sv points
+// down) from +z and -z. Every mode culls back faces unless asked to draw both sides.
+test('every mode has one back-face default: culled, unless double-sided', async () => {
+  const dir = tempDir();
+  const n = 12, m = 24, v = ['v 0 -1 0'], f = [];
+  for (let i = 0; i < n; i++) {
+    const t = Math.PI / 2 + (i * Math.PI) / 2 / n; // polar angle from the rim (i = 0) down
+    for (let j = 0; j < m; j++) v.push(`v ${Math.sin(t) * Math.cos((2 * Math.PI * j) / m)} ${Math.cos(t)} ${Math.sin(t) * Math.sin((2 * Math.PI * j) / m)}`);
+  }
+  const at = (i, j) => 2 + i * m + (j % m); // 1-based; the pole is 1
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j < m; j++) {
+      if (i + 1 < n) f.push(`f ${at(i, j)} ${at(i, j + 1)} ${at(i + 1, j)}`, `f ${at(i, j + 1)} ${at(i + 1, j + 1)} ${at(i + 1, j)}`);
+      else f.push(`f ${at(i, j)} ${at(i, j + 1)} 1`);
+    }
+  }
+  const grid = [-1, -1 / 3, 1 / 3, 1], dish = ['1', '3 3'];
+  for (const x of grid) for (const y of grid) dish.push(`${x} ${y} ${(x * x + y * y) / 2}`); // rows in x, points in y
+  const sources = [
+    { file: 'bowl.obj', text: [...v, ...f].join('\n') + '\n', up: 'y' },
+    { file: 'dish.bpt', text: dish.join('\n') + '\n', up: 'z' },
+  ];
+  const w = 96, h = 72, list = [];
+  for (const src of sources) {
+    const model = path.join(dir, src.file), dp = path.join(dir, `${src.file}.dp`);
+    writeFileSync(model, src.text);
+    const b = run(['build', model, '--no-simplify', '-o', dp]);
+    assert.equal(b.code, 0, b.stderr);
+    for (const mode of ['reference', 'dp', 'dp-exact', 'sp', 'rp', 'ep']) {
+      for (const view of ['0,90', '0,-90']) {
+        for (const doubleSided of [false, true]) list.push({ input: dp, model, up: src.up, mode, view, doubleSided, width: w, height: h, frames: 0 });
+      }
+    }
+  }
+  const out = await renderJobs(list);
+  const covered = (rgba) => { let k = 0; for (let i = 0; i < rgba.length; i += 4) if (rgba[i] | rgba[i + 1] | rgba[i + 2]) k++; return k; };
+  list.forEach((job, i) => {
+    const px = covered(out[i].rgba);
+    const label = `${path.basename(job.model)}, ${job.mode} from ${job.view}${job.doubleSided ? ', double-sided' : ''}: ${px} px`;
+    if (job.view === '0,90' && !job.doubleSided) assert.ok(px < 0.01 * w * h, label);
+    else assert.ok(px > 0.15 * w * h, label);
+  });
+});
+
 // One light, diffuse pure green and specular pure red, no ambient: green where lit, red only
 // in the highlight, no blue anywhere; swapping the two colours moves the specular term from
 // the red channel to the green one unchanged (the analytic scenes' ks is grey). And the
 // default rig written out with one colour a light (the older form) draws the same pixels.
-test('each light has its own diffuse and specular colour, in every mode', { skip }, async (t) => {
+test('each light has its own diffuse and specular colour, in every mode', async (t) => {
   const server = await startStaticServer();
   const { browser, page, errors } = await openRenderPage(server.url);
   try {

@@ -8,7 +8,8 @@
 import { readFileSync } from 'node:fs';
 import { test as base, expect } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { startStaticServer, renderInPage, MODES } from '../../cli/render.js';
+import { startStaticServer, renderInPage } from '../../cli/render.js';
+import { MODES } from '../../web/render/render_modes.js';
 
 const W = 320, H = 240;
 const SCENE = { src: '/public/scenes/teapot.dp', dps: 19891 };
@@ -29,7 +30,7 @@ const test = base.extend({
     page.on('pageerror', (e) => errors.push(String(e)));
     page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') errors.push(m.text()); });
     await page.setViewportSize({ width: W, height: H });
-    await page.goto(`${renderServer.url}/web/render/render_page.html`);
+    await page.goto(`${renderServer.url}/render/render_page.html`);
     await page.waitForFunction(() => window.dpReady === true, null, { timeout: 30_000 }).catch(() => {
       throw new Error(`the render page did not load: ${errors.join('; ') || 'timeout'}`);
     });
