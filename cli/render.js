@@ -7,7 +7,7 @@
 // (built by the core first, as `diffpoints build` would) or an analytic test scene:
 // sphere[:N][,eps=E], torus[:UxV][,eps=E].
 import { createServer } from 'node:http';
-import { mkdir, mkdtemp, open, rm, stat, symlink, writeFile } from 'node:fs/promises';
+import { mkdtemp, open, realpath, rm, stat, writeFile } from 'node:fs/promises';
 import { existsSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -31,41 +31,43 @@ const INPUT_PREFIX = '/__input/';
 /**
  * The app's static files (server/app_server.js APP_MOUNTS) on 127.0.0.1 (ephemeral port),
  * the render page at /render/render_page.html. `extra` maps URL paths under /__input/
- * (e.g. '/__input/0/scene.dp') to files elsewhere: links to them in a folder of their own
- * are mounted there, so nothing beside them is served. Returns { url, close }.
+ * (e.g. '/__input/0/scene.dp') to files elsewhere: each is served through a mount of its
+ * own real directory that allows that one file, so nothing beside it is served and the
+ * static server's no-symlinks-out rule holds. Returns { url, close }.
  */
 export async function startStaticServer(extra = {}) {
-  const inputs = await mkdtemp(path.join(os.tmpdir(), 'diffpoints-render-'));
+  const inputs = new Map();
   for (const [urlPath, file] of Object.entries(extra)) {
     if (!urlPath.startsWith(INPUT_PREFIX)) throw new Error(`${urlPath}: render inputs are served under ${INPUT_PREFIX}`);
-    const link = path.join(inputs, ...urlPath.slice(INPUT_PREFIX.length).split('/'));
-    await mkdir(path.dirname(link), { recursive: true });
-    await symlink(path.resolve(file), link);
+    const real = await realpath(file).catch(() => { throw new Error(`${file}: cannot read (no such file)`); });
+    const name = path.basename(real);
+    inputs.set(urlPath, { mounts: [[INPUT_PREFIX, path.dirname(real), (rel) => rel === name]], url: INPUT_PREFIX + encodeURIComponent(name) });
   }
-  const mounts = [[INPUT_PREFIX, inputs], ...APP_MOUNTS];
+  const inputOf = (urlPath) => {
+    try {
+      return inputs.get(decodeURIComponent(urlPath));
+    } catch {
+      return undefined;
+    }
+  };
   const cache = new CompressionCache();
   const server = createServer((req, res) => {
-    serveStatic(mounts, req.url.split('?', 1)[0], req, res, cache).then((served) => {
-      if (!served) res.writeHead(404, { 'content-type': 'text/plain' }).end('not found\n');
+    const urlPath = req.url.split('?', 1)[0];
+    const input = inputOf(urlPath);
+    const served = input ? serveStatic(input.mounts, input.url, req, res, cache) : serveStatic(APP_MOUNTS, urlPath, req, res, cache);
+    served.then((found) => {
+      if (!found) res.writeHead(404, { 'content-type': 'text/plain' }).end('not found\n');
     }, (e) => {
       if (res.headersSent) res.destroy();
       else res.writeHead(500, { 'content-type': 'text/plain' }).end(String(e.message));
     });
   });
-  try {
-    await new Promise((resolve, reject) => {
-      server.once('error', reject);
-      server.listen(0, '127.0.0.1', resolve);
-    });
-  } catch (e) {
-    await rm(inputs, { recursive: true, force: true });
-    throw e;
-  }
+  await new Promise((resolve, reject) => {
+    server.once('error', reject);
+    server.listen(0, '127.0.0.1', resolve);
+  });
   const { port } = server.address();
-  const close = async () => {
-    await new Promise((r) => server.close(r));
-    await rm(inputs, { recursive: true, force: true });
-  };
+  const close = () => new Promise((r) => server.close(r));
   return { url: `http://127.0.0.1:${port}`, close };
 }
 

@@ -5,6 +5,7 @@ import { test, before } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, writeFileSync } from 'node:fs';
 import path from 'node:path';
+import { PNG } from 'pngjs';
 import { renderJobs, startStaticServer, openRenderPage, renderInPage } from '../../cli/render.js';
 import { compareImages } from '../../cli/compare.js';
 import { run, models, tempDir } from '../cli_helpers.js';
@@ -109,7 +110,9 @@ test('CLI: render <model> --mode reference draws the model, framed as its .dp', 
   assert.equal(run(['build', spot, '--no-simplify', '-o', file]).code, 0);
   r = run(['render', file, '--model', spot, '-o', viaDP, '--mode', 'reference', ...size]);
   assert.equal(r.code, 0, r.stderr);
-  assert.ok(readFileSync(own).equals(readFileSync(viaDP)), 'a model renders as its .dp with --model');
+  // pixels, not bytes: each PNG's text chunk names its own input
+  const pixels = (f) => PNG.sync.read(readFileSync(f)).data;
+  assert.ok(pixels(own).equals(pixels(viaDP)), 'a model renders as its .dp with --model');
   // any mode takes the model: its DPs, built as `diffpoints build` would, cover it
   r = run(['render', spot, '-o', dp, '--json', ...size]);
   assert.equal(r.code, 0, r.stderr);
