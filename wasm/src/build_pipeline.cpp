@@ -132,17 +132,20 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
     clock.lap("fit");
     if (progress) progress("fit", r.dps.size(), r.dps.size());
   }
+  if (o.reference) r.reference = patch_reference_geometry(patches);
   r.kind = SourceKind::Parametric;
   r.patches = patches.size();
   r.grid = o.grid;
   r.samples = samples.size();
 }
 
-void build_mesh(std::string_view bytes, const std::string& name, const BuildOptions& o,
-                const ProgressFn& progress, BuildResult& r) {
+// `read` makes the mesh (from a file or from arrays), filling r.mesh_report.
+template <class ReadMesh>
+void build_mesh(ReadMesh&& read, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
   StageClock clock(r.timings_ms);
-  TriMesh mesh = read_mesh(bytes, name, &r.mesh_report);
+  TriMesh mesh = read();
   orient_outward(mesh);
+  if (o.reference) r.reference = mesh_reference_geometry(mesh);
   clock.lap("parse");
   if (progress) progress("parse", 1, 1);
 
@@ -205,11 +208,22 @@ BuildResult build_differential_points(std::string_view bytes, const std::string&
   if (ext == "bpt" || (ext == "obj" && obj_has_freeform(bytes))) {
     build_parametric(bytes, name, ext, options, progress, r);
   } else if (ext == "obj" || ext == "ply" || ext == "off" || ext == "stl") {
-    build_mesh(bytes, name, options, progress, r);
+    build_mesh([&] { return read_mesh(bytes, name, &r.mesh_report); }, options, progress, r);
   } else {
     throw InputError(name + ": unsupported format '." + ext +
                      "' (expected .bpt, .obj, .ply, .off or .stl)");
   }
+  if (r.dps.empty()) throw InputError(name + ": the model has no points");
+  return r;
+}
+
+BuildResult build_differential_points(const std::vector<float>& position, const std::vector<uint32_t>& index,
+                                      const std::string& name, const BuildOptions& options,
+                                      const ProgressFn& progress) {
+  check_options(options, name);
+  BuildResult r;
+  r.eps = options.eps;
+  build_mesh([&] { return read_mesh_arrays(position, index, name, &r.mesh_report); }, options, progress, r);
   if (r.dps.empty()) throw InputError(name + ": the model has no points");
   return r;
 }

@@ -8,6 +8,7 @@
 
 #include "differential_point.h"
 #include "mesh_reader.h"
+#include "reference_geometry.h"
 
 namespace dp {
 
@@ -24,6 +25,7 @@ struct BuildOptions {
   bool simplify = true;           // §IV-C
   int neighbour_ring = 1;         // initial N(p) on patches: 1 → the 8 grid neighbours, 2 → 24
   bool fit = false;               // fit_extents after simplification
+  bool reference = false;         // also return the reference geometry (reference_geometry.h)
 };
 
 struct StageTiming {
@@ -44,6 +46,7 @@ struct BuildResult {
   Vec3 bbox_max = Vec3::Zero();
   MeshReadReport mesh_report; // mesh inputs
   std::vector<StageTiming> timings_ms;
+  ReferenceGeometry reference; // when options.reference
 };
 
 // stage is one of "parse", "curvature", "sizing", "simplify", "fit", "encode".
@@ -52,5 +55,10 @@ using ProgressFn = std::function<void(const char* stage, size_t done, size_t tot
 // Throws InputError for unreadable input or out-of-range options.
 BuildResult build_differential_points(std::string_view bytes, const std::string& name,
                                       const BuildOptions& options, const ProgressFn& progress = {});
+
+// The same from triangle arrays (read_mesh_arrays: welded, then repaired as a file is).
+BuildResult build_differential_points(const std::vector<float>& position, const std::vector<uint32_t>& index,
+                                      const std::string& name, const BuildOptions& options,
+                                      const ProgressFn& progress = {});
 
 }  // namespace dp

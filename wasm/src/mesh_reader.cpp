@@ -63,7 +63,9 @@ size_t drop_duplicates(size_t n_points, const std::vector<uint32_t>& corners, st
   return dropped;
 }
 
-TriMesh build(const MeshSoup& soup, const std::string& name, MeshReadReport& r) {
+}  // namespace
+
+TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadReport& r) {
   if (soup.points.empty()) throw InputError(name + ": no vertices");
   const size_t n_tris = soup.corners.size() / 3;
   if (n_tris == 0 && soup.degenerate == 0) throw InputError(name + ": no faces (only vertices)");
@@ -141,8 +143,6 @@ TriMesh build(const MeshSoup& soup, const std::string& name, MeshReadReport& r) 
   return mesh;
 }
 
-}  // namespace
-
 TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadReport* report) {
   const size_t base = name.find_last_of("/\\") + 1;  // npos + 1 == 0
   const size_t dot = name.find_last_of('.');
@@ -159,7 +159,7 @@ TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadRepor
   MeshReadReport local;
   MeshReadReport& r = report ? *report : local;
   r = MeshReadReport{};
-  return build(reader(bytes, name), name, r);
+  return mesh_from_soup(reader(bytes, name), name, r);
 }
 
 }  // namespace dp

@@ -2,6 +2,7 @@
 // TriMesh: polygons triangulated, problems repaired or counted, never a crash.
 #pragma once
 #include <string>
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -22,5 +23,12 @@ struct MeshReadReport {
 
 // Format from the extension of `name` (.obj .ply .off .stl); throws InputError.
 TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadReport* report);
+
+// Triangle arrays (glTF and Draco, unpacked by the page): `position` xyz per vertex,
+// `index` three vertex numbers per triangle. Vertices at equal positions are welded
+// (glTF and Draco split them at UV and normal seams, which would cut the surface the
+// curvature is estimated on), then the mesh is repaired as a file's is. Throws InputError.
+TriMesh read_mesh_arrays(const std::vector<float>& position, const std::vector<uint32_t>& index,
+                         const std::string& name, MeshReadReport* report);
 
 }  // namespace dp

@@ -6,9 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
+
+#include "mesh_reader.h"
 
 namespace dp {
 
@@ -29,6 +33,35 @@ struct MeshSoup {
   }
 };
 
+// Corners given once per triangle (STL, unindexed arrays) or split at seams (glTF,
+// Draco): equal positions become one vertex of the soup, numbered in order of appearance.
+class PositionWelder {
+ public:
+  PositionWelder(MeshSoup& soup, size_t expected) : soup_(soup) { index_.reserve(expected); }
+  uint32_t add(double x, double y, double z) {
+    const OpenMesh::Vec3d p(x + 0.0, y + 0.0, z + 0.0);  // + 0.0 turns -0 into 0
+    auto [it, fresh] = index_.try_emplace(p, uint32_t(soup_.points.size()));
+    if (fresh) soup_.points.push_back(p);
+    return it->second;
+  }
+
+ private:
+  struct Hash {
+    size_t operator()(const OpenMesh::Vec3d& p) const {
+      uint64_t h = 0;
+      for (int i = 0; i < 3; ++i) {
+        uint64_t b;
+        std::memcpy(&b, &p[i], 8);
+        h = (h ^ b) * 0x9E3779B97F4A7C15ull;
+        h ^= h >> 29;
+      }
+      return size_t(h);
+    }
+  };
+  MeshSoup& soup_;
+  std::unordered_map<OpenMesh::Vec3d, uint32_t, Hash> index_;
+};
+
 inline bool is_finite(double x, double y, double z) {
   return std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
 }
@@ -47,5 +80,9 @@ MeshSoup read_obj_soup(std::string_view bytes, const std::string& name);
 MeshSoup read_ply_soup(std::string_view bytes, const std::string& name);
 MeshSoup read_off_soup(std::string_view bytes, const std::string& name);
 MeshSoup read_stl_soup(std::string_view bytes, const std::string& name);
+
+// The one repair path (mesh_reader.cpp): degenerate and duplicate faces dropped, isolated
+// vertices removed, non-manifold faces kept on copies of their vertices; `r` counts each.
+TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadReport& r);
 
 }  // namespace dp

@@ -3,7 +3,6 @@
 // on for billions of reads past the end of the data) and whose ASCII path is iostreams.
 #include <cstring>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "input_error.h"
@@ -13,38 +12,10 @@
 namespace dp {
 namespace {
 
-// STL repeats each shared corner once per triangle; equal positions become one vertex.
-class Welder {
- public:
-  explicit Welder(MeshSoup& soup, size_t expected) : soup_(soup) { index_.reserve(expected); }
-  uint32_t add(double x, double y, double z) {
-    const OpenMesh::Vec3d p(x + 0.0, y + 0.0, z + 0.0);  // + 0.0 turns -0 into 0
-    auto [it, fresh] = index_.try_emplace(p, uint32_t(soup_.points.size()));
-    if (fresh) soup_.points.push_back(p);
-    return it->second;
-  }
-
- private:
-  struct Hash {
-    size_t operator()(const OpenMesh::Vec3d& p) const {
-      uint64_t h = 0;
-      for (int i = 0; i < 3; ++i) {
-        uint64_t b;
-        std::memcpy(&b, &p[i], 8);
-        h = (h ^ b) * 0x9E3779B97F4A7C15ull;
-        h ^= h >> 29;
-      }
-      return size_t(h);
-    }
-  };
-  MeshSoup& soup_;
-  std::unordered_map<OpenMesh::Vec3d, uint32_t, Hash> index_;
-};
-
 MeshSoup read_binary(std::string_view bytes, size_t triangles, const std::string& name) {
   MeshSoup soup;
   soup.corners.reserve(3 * triangles);
-  Welder weld(soup, triangles / 2 + 3);
+  PositionWelder weld(soup, triangles / 2 + 3);
   const char* p = bytes.data() + 84;
   for (size_t t = 0; t < triangles; ++t, p += 50) {
     float c[9];
@@ -60,7 +31,7 @@ MeshSoup read_binary(std::string_view bytes, size_t triangles, const std::string
 
 MeshSoup read_ascii(std::string_view bytes, const std::string& name) {
   MeshSoup soup;
-  Welder weld(soup, bytes.size() / 200);
+  PositionWelder weld(soup, bytes.size() / 200);
   TextScanner in(bytes);
   auto fail = [&](const std::string& what) {
     throw InputError(name + ": line " + std::to_string(in.line()) + ": " + what);
