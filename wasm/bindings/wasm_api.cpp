@@ -9,6 +9,8 @@
 #include "dp_file.h"
 #include "dp_json.h"
 #include "input_error.h"
+#include "neighbour_distances.h"
+#include "reference_geometry.h"
 
 using emscripten::val;
 
@@ -17,6 +19,34 @@ namespace {
 val bytes_to_js(const std::vector<uint8_t>& bytes) {
   // Copied out, so the JS side never holds a view into memory that may grow.
   return val::global("Uint8Array").new_(emscripten::typed_memory_view(bytes.size(), bytes.data()));
+}
+
+// One copy out of the module's memory (which may grow, and move, later), as its own
+// typed array: Float32Array for float, Uint32Array for uint32_t.
+template <class T>
+val typed_array_to_js(const std::vector<T>& v) {
+  return val(emscripten::typed_memory_view(v.size(), v.data())).call<val>("slice");
+}
+
+// One copy into the module's memory, through a view of the vector (TypedArray.set converts
+// the element type: a Uint16Array index or a Float64Array position is taken as it is).
+template <class T>
+std::vector<T> typed_array_from_js(const val& a, const std::string& what) {
+  if (!val::global("ArrayBuffer").call<bool>("isView", a) || a.instanceof(val::global("DataView")))
+    throw dp::InputError(what + " must be a typed array");
+  std::vector<T> out(a["length"].as<size_t>());
+  val(emscripten::typed_memory_view(out.size(), out.data())).call<void>("set", a);
+  return out;
+}
+
+// {position: Float32Array, normal: Float32Array, index: Uint32Array, doubleSided}
+val reference_to_js(const dp::ReferenceGeometry& g) {
+  val r = val::object();
+  r.set("position", typed_array_to_js(g.positions));
+  r.set("normal", typed_array_to_js(g.normals));
+  r.set("index", typed_array_to_js(g.indices));
+  r.set("doubleSided", g.double_sided);
+  return r;
 }
 
 val failure(const std::string& message) {
@@ -47,6 +77,7 @@ dp::BuildOptions options_from_js(const val& o) {
   if (o.hasOwnProperty("grid")) opt.grid = o["grid"].as<int>();
   if (o.hasOwnProperty("simplify")) opt.simplify = o["simplify"].as<bool>();
   if (o.hasOwnProperty("fit")) opt.fit = o["fit"].as<bool>();
+  if (o.hasOwnProperty("reference")) opt.reference = o["reference"].as<bool>();
   if (o.hasOwnProperty("neighbours")) opt.neighbour_ring = o["neighbours"].as<int>() == 24 ? 2 : 1;
   if (o.hasOwnProperty("curvature"))
     opt.curvature = o["curvature"].as<std::string>() == "taubin" ? dp::CurvatureEstimator::Taubin
@@ -54,17 +85,25 @@ dp::BuildOptions options_from_js(const val& o) {
   return opt;
 }
 
-// build(bytes, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw},
-//       progress(stage, done, total))
-//   → {ok, report (JSON text), file}
-val build(const std::string& bytes, const std::string& name, val options, val progress) {
+// build(input, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw,
+//       reference}, progress(stage, done, total))
+//   input: the file's bytes (Uint8Array), or a triangle mesh {position, index} (typed arrays:
+//   x, y, z per vertex, three vertex numbers per triangle; glTF and Draco unpacked by the page)
+//   → {ok, report (JSON text), file, reference (reference_to_js) when options.reference}
+val build(val input, const std::string& name, val options, val progress) {
   return guarded(name, [&] {
     const dp::ProgressFn report_progress = [&](const char* stage, size_t done, size_t total) {
       if (progress.typeOf().as<std::string>() == "function")
         progress(std::string(stage), double(done), double(total));
     };
+    const dp::BuildOptions opt = options_from_js(options);
+    const bool arrays = input.typeOf().as<std::string>() == "object" && !input.isNull() &&
+                        !val::global("ArrayBuffer").call<bool>("isView", input) && input.hasOwnProperty("position");
     dp::BuildResult result =
-        dp::build_differential_points(bytes, name, options_from_js(options), report_progress);
+        arrays ? dp::build_differential_points(typed_array_from_js<float>(input["position"], name + ": position"),
+                                               typed_array_from_js<uint32_t>(input["index"], name + ": index"), name,
+                                               opt, report_progress)
+               : dp::build_differential_points(input.as<std::string>(), name, opt, report_progress);
     const bool raw = !options.isUndefined() && !options.isNull() && options.hasOwnProperty("raw") &&
                      options["raw"].as<bool>();
     const std::vector<uint8_t> file = dp::encode_build(result, raw ? dp::DpEncoding::Raw : dp::DpEncoding::Packed);
@@ -73,6 +112,28 @@ val build(const std::string& bytes, const std::string& name, val options, val pr
     r.set("ok", true);
     r.set("report", dp::build_report_json(result, file.size()).dump());
     r.set("file", bytes_to_js(file));
+    if (opt.reference) r.set("reference", reference_to_js(result.reference));
+    return r;
+  });
+}
+
+// referenceGeometry(bytes, name) → {ok, reference}: the model's reference geometry alone.
+val reference_geometry(const std::string& bytes, const std::string& name) {
+  return guarded(name, [&] {
+    val r = val::object();
+    r.set("ok", true);
+    r.set("reference", reference_to_js(dp::read_reference_geometry(bytes, name)));
+    return r;
+  });
+}
+
+// kthNeighbourDistances(position (typed array, x, y, z per point), k) → {ok, distances
+// (Float32Array)}: the splat radii (neighbour_distances.h).
+val kth_neighbour_distances(val position, int k) {
+  return guarded("kthNeighbourDistances", [&] {
+    val r = val::object();
+    r.set("ok", true);
+    r.set("distances", typed_array_to_js(dp::kth_neighbour_distances(typed_array_from_js<float>(position, "position"), k)));
     return r;
   });
 }
@@ -102,5 +163,7 @@ std::string version() { return DP_CORE_VERSION; }
 EMSCRIPTEN_BINDINGS(dpcore) {
   emscripten::function("build", &build);
   emscripten::function("inspect", &inspect);
+  emscripten::function("referenceGeometry", &reference_geometry);
+  emscripten::function("kthNeighbourDistances", &kth_neighbour_distances);
   emscripten::function("version", &version);
 }
