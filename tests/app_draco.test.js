@@ -1,15 +1,16 @@
 // Draco in the app, with real files (tests/fixtures, made by scripts/make_draco_fixtures.js
 // from spot.obj with draco3d's encoder and glTF Transform): a bare .drc is decoded by
 // draco3d's decoder (served from /node_modules/draco3d/), a Draco-compressed GLB
-// (KHR_draco_mesh_compression) by three's GLTFLoader + DRACOLoader; both are welded back to
-// spot's 2,930 positions, built in the worker and drawn. Corrupt Draco data gives a
+// (KHR_draco_mesh_compression) by three's GLTFLoader + DRACOLoader; their triangle arrays
+// go to the worker, where the core welds them back to spot's 2,930 positions, and are drawn. Corrupt Draco data gives a
 // readable error and the app keeps working.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import draco3d from 'draco3d';
-import { weldVertices, toBinaryPLY } from '../web/app/gltf_to_mesh.js';
+import { callCore } from '../cli/core_node.js';
+import { coreOptions, DEFAULT_BUILD } from '../web/app/build_options.js';
 import { encodeDRC, objToSplitMesh, SPOT_OBJ } from '../scripts/make_draco_fixtures.js';
 import {
   startServer, launchBrowser, openPage, waitLoaded, snapshot, foreground, buildDP, dpHeader, dropFile, fmt, root, models, saveShot,
@@ -18,7 +19,7 @@ import {
 const fixture = (name) => readFileSync(path.join(root, 'tests', 'fixtures', name));
 let srv, browser, drc, glb, spotPositions, expected, smallScene;
 
-/** The .drc decoded in node by the same draco3d decoder, welded: what the app must build. */
+/** The .drc decoded in node by the same draco3d decoder: the arrays the app hands the core. */
 async function decodeInNode(bytes) {
   const M = await draco3d.createDecoderModule({});
   const d = new M.Decoder(), mesh = new M.Mesh();
@@ -35,7 +36,7 @@ async function decodeInNode(bytes) {
     const index = new Uint32Array(M.HEAPF32.buffer, ip, 3 * nf).slice();
     M._free(pp);
     M._free(ip);
-    return { points: np, faces: nf, ...weldVertices(position, index) };
+    return { points: np, faces: nf, position, index };
   } finally {
     M.destroy(mesh);
     M.destroy(d);
@@ -49,7 +50,8 @@ before(async () => {
   glb = fixture('spot-draco.glb');
   spotPositions = objToSplitMesh(readFileSync(SPOT_OBJ, 'utf8')).positions;
   const decoded = await decodeInNode(drc);
-  expected = { ...decoded, header: dpHeader(await buildDP(toBinaryPLY(decoded), undefined, 'spot.ply')) };
+  const built = await callCore('build', { position: decoded.position, index: decoded.index }, 'spot.drc', coreOptions(DEFAULT_BUILD), undefined);
+  expected = { ...decoded, welded: JSON.parse(built.report).mesh.vertices, header: dpHeader(built.file) };
   // a simplified scene to start from (the panel takes the build parameters of a .dp it opens)
   smallScene = await buildDP(path.join(models, 'suzanne.obj'));
 });
@@ -73,7 +75,7 @@ test('the fixtures are real Draco files of spot', () => {
   assert.equal(spotPositions, 2930);
   assert.ok(expected.points > spotPositions, `${expected.points} Draco points`);
   assert.equal(expected.faces, 5856);
-  assert.equal(expected.position.length / 3, spotPositions);
+  assert.equal(expected.welded, spotPositions);
   assert.equal(expected.header.sampleCount, spotPositions);
   const json = JSON.parse(glb.subarray(20, 20 + glb.readUInt32LE(12)).toString());
   assert.equal(glb.subarray(0, 4).toString(), 'glTF');

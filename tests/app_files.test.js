@@ -211,8 +211,10 @@ test('OFF, STL and free-form OBJ build in the worker; the reference mode draws t
   assert.equal(s.name, 'sphere.dp');
   assert.equal(await page.evaluate(() => window.diffpoints.viewer.scene.header.source), 'parametric');
   assert.ok(s.dps > 10);
+  // the core tessellates the patch for the reference view: 48 × 48 cells, two triangles each
   await page.evaluate(() => window.diffpoints.viewer.setMode('reference'));
-  await page.waitForFunction(() => /no polygons/.test(document.querySelector('.pane-main .pane-note').textContent), null, { timeout: 30000 });
+  await page.waitForFunction(() => window.diffpoints.stats.panes[0]?.unit === 'triangles' && window.diffpoints.stats.idle, null, { timeout: 30000 });
+  assert.equal((await page.evaluate(() => window.diffpoints.stats.panes[0])).primitives, 2 * 48 * 48);
   assert.deepEqual(errors, []);
   await page.close();
 });

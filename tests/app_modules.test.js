@@ -1,12 +1,11 @@
 // The app's modules that need no browser: the view state in a URL, the streaming decoder
-// loop, the glTF → PLY path (into the real core), the OFF and STL reference readers.
+// loop, glTF's triangle arrays into the real core, which files open how.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { encodeHash, decodeHash, sceneIdFrom, sceneUrl } from '../web/app/url_state.js';
 import { streamDP, memoryReader } from '../web/app/scene_stream.js';
-import { toBinaryPLY, weldVertices } from '../web/app/gltf_to_mesh.js';
-import { parseOFF, parseSTL, kindOf, pickMain } from '../web/app/file_open.js';
+import { kindOf, pickMain } from '../web/app/file_open.js';
 import { ALL_MODES, BASELINES } from '../web/app/viewer.js';
 import { buildDP, dpHeader, models } from './app_helpers.js';
 import { callCore } from '../cli/core_node.js';
@@ -110,37 +109,28 @@ test('streamDP hands on the header and every chunk, in order, from any slicing',
   await assert.rejects(streamDP(memoryReader(new Uint8Array(file), 4096), { isCancelled: () => true }), /cancelled/);
 });
 
-test('a welded mesh written as binary PLY builds in the core like its OBJ', async () => {
+test('triangle arrays split at every corner build in the core like their OBJ', async () => {
   // an octahedron with every triangle's corners duplicated, as glTF seams would leave it
   const v = [[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]];
   const faces = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
   const position = new Float32Array(faces.flat().flatMap((i) => v[i]));
   const index = new Uint32Array(faces.flat().map((_, k) => k));
-  const welded = weldVertices(position, index);
-  assert.equal(welded.position.length, 18);
-  assert.equal(welded.index.length, 24);
-  const ply = toBinaryPLY(welded);
-  const fromPly = dpHeader((await callCore('build', Buffer.from(ply), 'octa.ply', coreOptions(), undefined)).file);
+  const fromArrays = await callCore('build', { position, index }, 'octa.glb', { ...coreOptions(), reference: true }, undefined);
+  const report = JSON.parse(fromArrays.report);
+  assert.equal(report.mesh.vertices, 6, 'welded');
+  assert.match(report.mesh.notes.join('\n'), /welded 24 vertices at 6 positions/);
+  assert.deepEqual([fromArrays.reference.position.length, fromArrays.reference.index.length], [18, 24]);
   const obj = v.map((p) => `v ${p.join(' ')}`).join('\n') + '\n' + faces.map((f) => `f ${f.map((i) => i + 1).join(' ')}`).join('\n') + '\n';
   const fromObj = dpHeader((await callCore('build', Buffer.from(obj), 'octa.obj', coreOptions(), undefined)).file);
-  assert.equal(fromPly.sampleCount, 6);
-  assert.equal(fromPly.dpCount, fromObj.dpCount);
-});
-
-test('OFF and STL reference readers', () => {
-  const off = parseOFF('OFF\n# a comment\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 255 0 0\n3 0 2 3\n');
-  assert.equal(off.position.length, 12);
-  assert.deepEqual([...off.index], [0, 1, 2, 0, 2, 3, 0, 2, 3]);
-  assert.throws(() => parseOFF('nonsense'), /not an OFF file/);
-  const ascii = 'solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n' +
-    'facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n';
-  const stl = parseSTL(new TextEncoder().encode(ascii));
-  assert.equal(stl.position.length / 3, 4, 'shared corners welded');
-  assert.equal(stl.index.length, 6);
-  const bin = Buffer.alloc(84 + 50);
-  bin.writeUInt32LE(1, 80);
-  [0, 0, 0, 1, 0, 0, 0, 1, 0].forEach((x, k) => bin.writeFloatLE(x, 84 + 12 + 4 * k));
-  assert.equal(parseSTL(new Uint8Array(bin)).index.length, 3);
+  assert.equal(dpHeader(fromArrays.file).sampleCount, 6);
+  assert.equal(dpHeader(fromArrays.file).dpCount, fromObj.dpCount);
+  // a Uint16Array index is taken as it is; a bad index or a plain array is refused by name
+  const small = dpHeader((await callCore('build', { position, index: Uint16Array.from(index) }, 'octa.glb', coreOptions(), undefined)).file);
+  assert.equal(small.dpCount, fromObj.dpCount);
+  const bad = index.slice();
+  bad[7] = 99;
+  await assert.rejects(callCore('build', { position, index: bad }, 'octa.glb', coreOptions(), undefined), /^Error: octa\.glb: triangle 2 names vertex 99 of 24$/);
+  await assert.rejects(callCore('build', { position: [...position], index }, 'octa.glb', coreOptions(), undefined), /octa\.glb: position must be a typed array/);
 });
 
 test('which files open how', () => {

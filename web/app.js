@@ -8,7 +8,7 @@
 import { CoreClient } from './core_client.js';
 import { Viewer, ALL_MODES, BASELINES, MODE_LABELS } from './app/viewer.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
-import { readInput, ACCEPT, parseReference } from './app/file_open.js';
+import { readInput, ACCEPT } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
 import { uploadScene, shareLink } from './app/share.js';
 import { decodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
@@ -35,6 +35,7 @@ const core = new CoreClient();
 const viewer = new Viewer($('viewport'), {
   onStats: () => renderStats(),
   onError: (m) => { showMessage(m, true); showViewportMessage(m, true); },
+  kthNeighbourDistances: (position, k) => core.kthNeighbourDistances(position, k).then((r) => r.distances),
 });
 const hashState = decodeHash(location.hash, { modes: ALL_MODES, baselines: BASELINES });
 let panel = null;
@@ -236,13 +237,13 @@ async function streamURL(url, meta) {
 
 // --- building a model in the worker -------------------------------------------------------
 
-/** input: { name, bytes, coreName, reference, url? } (bytes may be fetched from url). */
+/** input: { name, bytes | mesh, coreName, url? } (bytes may be fetched from url). */
 async function buildModel(input, { keepView = false } = {}) {
   const gen = ++generation;
   hook.busy = true;
   let bytes = input.bytes;
   try {
-    if (!bytes && input.url) {
+    if (!bytes && !input.mesh && input.url) {
       setBusy(`fetching ${input.name}`, 0, 0);
       const res = await fetch(input.url);
       if (!res.ok) throw new Error(`could not fetch ${input.url}: HTTP ${res.status}`);
@@ -256,7 +257,7 @@ async function buildModel(input, { keepView = false } = {}) {
     return false;
   }
   if (gen !== generation) return false;
-  const options = buildOptions();
+  const options = { ...buildOptions(), reference: true };
   showMessage(`building ${input.name}…`);
   setBusy(`building ${input.name}`, 0, 0, { stages: 'parse', cancel: () => core.cancel() });
   let out;
@@ -264,7 +265,9 @@ async function buildModel(input, { keepView = false } = {}) {
     hook.progressLog = [];
     if (buildsInFlight > 0) core.cancel(); // a newer model replaces the one being built
     buildsInFlight++;
-    out = await core.build(bytes.slice(), input.coreName ?? input.name, options, (stage, done, total) => {
+    // handed over to the worker: a copy, so that a rebuild finds its input still here
+    const handed = input.mesh ? { position: input.mesh.position.slice(), index: input.mesh.index.slice() } : bytes.slice();
+    out = await core.build(handed, input.coreName ?? input.name, options, (stage, done, total) => {
       if (gen !== generation) return;
       if (hook.progressLog.length < 1000) hook.progressLog.push([stage, done, total]);
       setBusy(stage, done, total, { stages: stage, cancel: () => core.cancel() });
@@ -287,7 +290,7 @@ async function buildModel(input, { keepView = false } = {}) {
   const dpName = input.name.replace(/\.[^.]+$/, '') + '.dp';
   const r = out.report;
   const ok = await loadDP(memoryReader(out.file), {
-    name: dpName, source: input, reference: input.reference, keepView, verb: 'decoding', built: true,
+    name: dpName, source: input, reference: () => Promise.resolve(out.reference), keepView, verb: 'decoding', built: true,
     doneMessage: `${input.name}: ${fmt(r.dps)} differential points from ${fmt(r.samples)} samples, ${fmtBytes(r.bytes)} (${r.bytes_per_dp.toFixed(2)} bytes/DP)`,
   });
   return ok;
@@ -447,15 +450,15 @@ if (!viewer.ok) {
     streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id });
   } else {
     const src = DEFAULT_SCENE.source;
+    // the scene's source model, read by the core when the reference view is first shown
     const reference = () => fetch(src.url).then((r) => {
       if (!r.ok) throw new Error(`${src.url}: HTTP ${r.status}`);
       return r.arrayBuffer();
-    }).then((b) => parseReference(src.name, new Uint8Array(b)));
-    let refPromise = null;
+    }).then((b) => core.reference(new Uint8Array(b), src.name)).then((r) => r.reference);
     streamURL(DEFAULT_SCENE.url, {
       name: DEFAULT_SCENE.name, viewState: vs,
-      source: { name: src.name, url: src.url, coreName: src.name, reference: () => (refPromise ??= reference()) },
-      reference: () => (refPromise ??= reference()),
+      source: { name: src.name, url: src.url, coreName: src.name },
+      reference,
     });
   }
 }

@@ -49,8 +49,24 @@ export class CoreClient {
     });
   }
 
-  build(bytes, name, options, onProgress) {
-    return this.request({ type: 'build', bytes, name, options }, onProgress, [bytes.buffer]);
+  /**
+   * input: the file's bytes, or a triangle mesh {position, index} (typed arrays), handed
+   * over (transferred: the caller keeps no copy). Resolves to {report, file, reference?}
+   * (reference: {position, normal, index, doubleSided} when options.reference).
+   */
+  build(input, name, options, onProgress) {
+    const buffers = ArrayBuffer.isView(input) ? [input.buffer] : [input.position.buffer, input.index.buffer];
+    return this.request({ type: 'build', input, name, options }, onProgress, [...new Set(buffers)]);
+  }
+
+  /** The model's reference geometry alone (bytes handed over). Resolves to {reference}. */
+  reference(bytes, name) {
+    return this.request({ type: 'reference', bytes, name }, undefined, [bytes.buffer]);
+  }
+
+  /** Each point's distance to its k-th nearest (position copied). Resolves to {distances}. */
+  kthNeighbourDistances(position, k) {
+    return this.request({ type: 'kthNeighbourDistances', position, k });
   }
 
   // Stops whatever runs now; its promise rejects with 'cancelled'.

@@ -1,7 +1,13 @@
 // Module web worker that owns the WebAssembly core, so the page never freezes.
-// in:  {id, type: 'build', bytes, name, options} | {id, type: 'inspect', bytes, name, points}
+// in:  {id, type: 'build', input, name, options}   input: the file's bytes (Uint8Array) or a
+//        triangle mesh {position, index} (typed arrays; glTF and Draco, unpacked by the page)
+//    | {id, type: 'reference', bytes, name}        the model's reference geometry alone
+//    | {id, type: 'kthNeighbourDistances', position, k}   the splat radii
+//    | {id, type: 'inspect', bytes, name, points}
 // out: {id, type: 'ready', version} | {id, type: 'progress', stage, done, total}
 //    | {id, type: 'done', ...result} | {id, type: 'error', message, fatal}
+// Results' typed arrays (the .dp file, the reference geometry, the distances) are
+// transferred, not copied: each crosses from the core to the page once.
 import createDpCore from '/wasm/dpcore_web.mjs';
 
 const corePromise = createDpCore({ print: () => {}, printErr: () => {} });
@@ -10,6 +16,8 @@ corePromise.then(
   (core) => postMessage({ type: 'ready', version: core.version() }),
   (e) => postMessage({ type: 'error', message: `the WebAssembly core failed to load: ${e}`, fatal: true }),
 );
+
+const referenceBuffers = (g) => (g ? [g.position.buffer, g.normal.buffer, g.index.buffer] : []);
 
 onmessage = async ({ data }) => {
   const { id } = data;
@@ -20,16 +28,27 @@ onmessage = async ({ data }) => {
     return;
   }
   try {
+    let r;
     if (data.type === 'build') {
       const progress = (stage, done, total) => postMessage({ id, type: 'progress', stage, done, total });
-      const r = core.build(data.bytes, data.name, data.options ?? {}, progress);
-      if (!r.ok) return postMessage({ id, type: 'error', message: r.error, fatal: false });
-      postMessage({ id, type: 'done', report: JSON.parse(r.report), file: r.file }, [r.file.buffer]);
+      r = core.build(data.input, data.name, data.options ?? {}, progress);
+      if (r.ok) {
+        return postMessage({ id, type: 'done', report: JSON.parse(r.report), file: r.file, reference: r.reference },
+          [r.file.buffer, ...referenceBuffers(r.reference)]);
+      }
+    } else if (data.type === 'reference') {
+      r = core.referenceGeometry(data.bytes, data.name);
+      if (r.ok) return postMessage({ id, type: 'done', reference: r.reference }, referenceBuffers(r.reference));
+    } else if (data.type === 'kthNeighbourDistances') {
+      r = core.kthNeighbourDistances(data.position, data.k);
+      if (r.ok) return postMessage({ id, type: 'done', distances: r.distances }, [r.distances.buffer]);
     } else if (data.type === 'inspect') {
-      const r = core.inspect(data.bytes, data.name, !!data.points);
-      if (!r.ok) return postMessage({ id, type: 'error', message: r.error, fatal: false });
-      postMessage({ id, type: 'done', header: JSON.parse(r.header), points: r.points });
+      r = core.inspect(data.bytes, data.name, !!data.points);
+      if (r.ok) return postMessage({ id, type: 'done', header: JSON.parse(r.header), points: r.points });
+    } else {
+      r = { ok: false, error: `unknown request '${data.type}'` };
     }
+    postMessage({ id, type: 'error', message: r.error, fatal: false });
   } catch (e) {
     // A trap (out of memory, abort) leaves the module unusable: the page restarts the worker.
     postMessage({ id, type: 'error', message: `the core stopped: ${e && e.message ? e.message : e}`, fatal: true });

@@ -1,8 +1,9 @@
-// compare (PSNR over the union of silhouettes, SSIM, holes) and the k-NN radii of the splats.
+// compare (PSNR over the union of silhouettes, SSIM, holes), the splats' k-NN radii (the
+// core's kthNeighbourDistances, as the page calls it) and the EP masks.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { compareImages } from '../../cli/compare.js';
-import { kthNeighborDistances } from '../../web/render/neighbors.js';
+import { callCore } from '../../cli/core_node.js';
 import { ellipseMaskData, MASK_RES } from '../../web/render/splats.js';
 
 function image(w, h, fill) {
@@ -36,7 +37,7 @@ test('holes and extra pixels are counted against the reference silhouette', () =
   assert.ok(Math.abs(r.psnr - 10 * Math.log10(255 ** 2 / mse)) < 1e-9);
 });
 
-test('k-th nearest neighbour distances match brute force', () => {
+test('k-th nearest neighbour distances (the core) equal brute force', async () => {
   let s = 9;
   const rnd = () => ((s = (s * 1664525 + 1013904223) >>> 0) / 2 ** 32);
   const n = 600, pos = new Float32Array(3 * n);
@@ -44,15 +45,23 @@ test('k-th nearest neighbour distances match brute force', () => {
     const z = 2 * rnd() - 1, t = 2 * Math.PI * rnd(), r = Math.sqrt(1 - z * z);
     pos.set([r * Math.cos(t), r * Math.sin(t), z], 3 * i);
   }
+  const before = pos.slice();
   for (const k of [1, 6, 8]) {
-    const d = kthNeighborDistances(pos, k);
+    const { distances: d } = await callCore('kthNeighbourDistances', pos, k);
+    assert.ok(d instanceof Float32Array && d.length === n);
     for (let i = 0; i < n; i += 37) {
       const all = [];
-      for (let j = 0; j < n; j++) if (j !== i) all.push(Math.hypot(pos[3 * j] - pos[3 * i], pos[3 * j + 1] - pos[3 * i + 1], pos[3 * j + 2] - pos[3 * i + 2]));
+      for (let j = 0; j < n; j++) {
+        if (j === i) continue;
+        const dx = pos[3 * j] - pos[3 * i], dy = pos[3 * j + 1] - pos[3 * i + 1], dz = pos[3 * j + 2] - pos[3 * i + 2];
+        all.push(dx * dx + dy * dy + dz * dz);
+      }
       all.sort((a, b) => a - b);
-      assert.ok(Math.abs(all[k - 1] - d[i]) < 1e-6);
+      assert.equal(d[i], Math.fround(Math.sqrt(all[k - 1])), `point ${i}, k = ${k}`);
     }
   }
+  assert.deepEqual(pos, before, 'the positions are read, not changed');
+  await assert.rejects(callCore('kthNeighbourDistances', [0, 0, 0], 8), /position must be a typed array/);
 });
 
 test('EP masks: layer i is the ellipse of aspect (i + 0.5)/256 on [-1, 1]²', () => {

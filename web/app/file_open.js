@@ -1,10 +1,10 @@
 // What to do with an opened or dropped file: a .dp is decoded directly; OBJ (meshes and
 // free-form NURBS), PLY (faces or tristrips), OFF, STL and .bpt go to the core in its
-// worker; glTF / GLB (Draco-compressed too) are loaded with three's loaders, bare Draco
-// meshes (.drc) with draco3d's decoder, and sent to the core as a binary PLY. Each kind also says how to get the reference mesh (the source surface)
-// for the 'reference' mode, parsed only when that mode is asked for.
-import { parseOBJ, parsePLY, parseBPT } from '../render/mesh_loader.js';
-import { loadGLTF, loadDRC, toBinaryPLY } from './gltf_to_mesh.js';
+// worker as they are; glTF / GLB (Draco-compressed too) are unpacked with three's loaders,
+// bare Draco meshes (.drc) with draco3d's decoder, and their triangle arrays go to the core,
+// which welds and repairs them. The core alone reads models: the reference view draws the
+// geometry its build returns.
+import { loadGLTF, loadDRC } from './gltf_to_mesh.js';
 
 export const CORE_EXTENSIONS = ['.obj', '.ply', '.off', '.stl', '.bpt'];
 export const GLTF_EXTENSIONS = ['.gltf', '.glb'];
@@ -32,84 +32,11 @@ export function pickMain(files) {
   return known[0] ?? files[0] ?? null;
 }
 
-// --- reference meshes of the core's inputs --------------------------------------------
-
-export function parseOFF(text) {
-  const lines = text.split('\n').map((l) => l.replace(/#.*/, '').trim()).filter(Boolean).map((l) => l.split(/\s+/));
-  let li = 0;
-  let head = lines[0] ?? [];
-  if (/OFF$/i.test(head[0] ?? '')) {
-    head = head.slice(1);
-    if (!head.length) head = lines[++li] ?? [];
-  }
-  li++;
-  const nv = Number(head[0]), nf = Number(head[1]);
-  if (!(Number.isInteger(nv) && nv >= 0 && Number.isInteger(nf) && nf >= 0)) throw new Error('not an OFF file');
-  const position = new Float32Array(3 * nv);
-  for (let i = 0; i < nv; i++, li++) {
-    const l = lines[li] ?? [];
-    for (let c = 0; c < 3; c++) position[3 * i + c] = Number(l[c]);
-  }
-  const idx = [];
-  for (let f = 0; f < nf; f++, li++) {
-    const l = (lines[li] ?? []).map(Number);
-    const n = l[0]; // a colour may follow the indices
-    for (let k = 1; k + 1 < n; k++) idx.push(l[1], l[1 + k], l[2 + k]);
-  }
-  return { position, index: new Uint32Array(idx) };
-}
-
-export function parseSTL(bytes) {
-  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
-  const n = bytes.length >= 84 ? dv.getUint32(80, true) : -1;
-  const pos = [];
-  if (n >= 0 && 84 + 50 * n === bytes.length) {
-    for (let t = 0; t < n; t++) {
-      const o = 84 + 50 * t + 12;
-      for (let k = 0; k < 9; k++) pos.push(dv.getFloat32(o + 4 * k, true));
-    }
-  } else {
-    const text = new TextDecoder().decode(bytes);
-    const re = /vertex\s+(\S+)\s+(\S+)\s+(\S+)/g;
-    let m;
-    while ((m = re.exec(text))) pos.push(Number(m[1]), Number(m[2]), Number(m[3]));
-  }
-  // weld so that the smooth normals are shared across triangles
-  const map = new Map(), out = [], idx = [];
-  for (let i = 0; i < pos.length / 3; i++) {
-    const key = `${pos[3 * i]},${pos[3 * i + 1]},${pos[3 * i + 2]}`;
-    let j = map.get(key);
-    if (j === undefined) { j = out.length / 3; map.set(key, j); out.push(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]); }
-    idx.push(j);
-  }
-  return { position: new Float32Array(out), index: new Uint32Array(idx) };
-}
-
-/** The reference mesh of a core input (null where there is none to draw). */
-export function parseReference(name, bytes) {
-  const ext = extensionOf(name);
-  let mesh;
-  if (ext === '.bpt') mesh = parseBPT(new TextDecoder().decode(bytes));
-  else if (ext === '.obj') {
-    mesh = parseOBJ(new TextDecoder().decode(bytes));
-    if (!mesh.index.length) throw new Error(`${name} has no polygons (free-form surfaces are not tessellated for the reference view)`);
-  } else if (ext === '.ply') mesh = parsePLY(bytes);
-  else if (ext === '.off') mesh = parseOFF(new TextDecoder().decode(bytes));
-  else if (ext === '.stl') mesh = parseSTL(bytes);
-  else throw new Error(`no reference reader for ${ext} files`);
-  if (mesh.index && !mesh.index.length) throw new Error(`${name} has no triangles`);
-  return mesh;
-}
-
-const lazy = (fn) => {
-  let p = null;
-  return () => (p ??= Promise.resolve().then(fn));
-};
-
 /**
  * Reads the chosen file(s). Returns one of
  *   { kind: 'dp', name, bytes }
- *   { kind: 'core', name, bytes (for the core), coreName, reference: () => Promise<mesh> }
+ *   { kind: 'core', name, bytes, coreName }        a file the core reads
+ *   { kind: 'core', name, mesh: { position, index }, coreName, converted: true }   glTF, Draco
  */
 export async function readInput(files) {
   const main = pickMain(files);
@@ -122,10 +49,7 @@ export async function readInput(files) {
   const bytes = new Uint8Array(await main.arrayBuffer());
   if (bytes.length === 0) throw new Error(`${name}: the file is empty`);
   if (kind === 'dp') return { kind, name, bytes };
-  if (kind === 'core') {
-    const keep = bytes.slice();
-    return { kind, name, bytes, coreName: name, reference: lazy(() => parseReference(name, keep)) };
-  }
+  if (kind === 'core') return { kind, name, bytes, coreName: name };
   let mesh;
   if (kind === 'gltf') {
     const siblings = new Map();
@@ -135,6 +59,5 @@ export async function readInput(files) {
     mesh = await loadDRC(bytes, name);
   }
   if (!mesh.index.length) throw new Error(`${name}: no triangles`);
-  const coreName = name.replace(/\.[^.]+$/, '') + '.ply';
-  return { kind: 'core', name, bytes: toBinaryPLY(mesh), coreName, reference: lazy(() => mesh), converted: true };
+  return { kind: 'core', name, mesh: { position: mesh.position, index: mesh.index }, coreName: name, converted: true };
 }

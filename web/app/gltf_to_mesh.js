@@ -2,9 +2,8 @@
 // GLTFLoader and DRACOLoader, and bare Draco meshes (.drc), decoded by draco3d's decoder
 // (the npm package, served from /node_modules/draco3d/) in a worker of their own; each
 // flattened into one triangle mesh in world space (every mesh of the default scene with
-// its node transforms), welded by position (glTF and Draco split vertices at UV and
-// normal seams, which would cut the surface the core estimates curvature on), and written
-// as a binary PLY the core's reader takes.
+// its node transforms): typed arrays {position, index} handed to the core as they are. The
+// core welds the vertices that glTF and Draco split at UV and normal seams, and repairs.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
@@ -48,40 +47,7 @@ function addGeometry(geometry, matrix, pos, idx) {
   }
 }
 
-/** Merges vertices closer than `tolerance` (relative to the bounding box diagonal). */
-export function weldVertices(position, index, tolerance = 1e-6) {
-  const n = position.length / 3;
-  let lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < n; i++) {
-    for (let c = 0; c < 3; c++) {
-      lo[c] = Math.min(lo[c], position[3 * i + c]);
-      hi[c] = Math.max(hi[c], position[3 * i + c]);
-    }
-  }
-  const diag = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) || 1;
-  const q = tolerance * diag;
-  const map = new Map();
-  const remap = new Uint32Array(n);
-  const out = [];
-  for (let i = 0; i < n; i++) {
-    const key = `${Math.round(position[3 * i] / q)},${Math.round(position[3 * i + 1] / q)},${Math.round(position[3 * i + 2] / q)}`;
-    let j = map.get(key);
-    if (j === undefined) {
-      j = out.length / 3;
-      map.set(key, j);
-      out.push(position[3 * i], position[3 * i + 1], position[3 * i + 2]);
-    }
-    remap[i] = j;
-  }
-  const tris = [];
-  for (let t = 0; t + 2 < index.length; t += 3) {
-    const a = remap[index[t]], b = remap[index[t + 1]], c = remap[index[t + 2]];
-    if (a !== b && b !== c && a !== c) tris.push(a, b, c);
-  }
-  return { position: new Float32Array(out), index: new Uint32Array(tris) };
-}
-
-/** A three.js object tree → one welded triangle mesh { position, index } in world space. */
+/** A three.js object tree → one triangle mesh { position, index } in world space (unwelded). */
 export function flattenObject(root) {
   root.updateMatrixWorld(true);
   const pos = [], idx = [];
@@ -98,7 +64,7 @@ export function flattenObject(root) {
     }
   });
   if (!idx.length) throw new Error('it holds no triangle meshes');
-  return weldVertices(new Float32Array(pos), new Uint32Array(idx));
+  return { position: new Float32Array(pos), index: new Uint32Array(idx) };
 }
 
 /**
@@ -242,7 +208,7 @@ function dracoDecode(bytes) {
 
 /**
  * A bare Draco mesh (.drc), decoded by draco3d. Returns { position, index, points }
- * (points: the decoder's vertex count before welding).
+ * (points: the decoder's vertex count).
  */
 export async function loadDRC(bytes, name) {
   let out;
@@ -253,24 +219,5 @@ export async function loadDRC(bytes, name) {
     throw new Error(`${name}: not a readable Draco file (${e?.message ?? e})`);
   }
   if (!out.index.length) throw new Error(`${name}: a Draco mesh without triangles: DPs need a surface`);
-  return { ...weldVertices(out.position, out.index), points: out.points };
-}
-
-/** { position, index } → binary little-endian PLY bytes. */
-export function toBinaryPLY({ position, index }) {
-  const nv = position.length / 3, nf = index.length / 3;
-  const header = `ply\nformat binary_little_endian 1.0\ncomment written by the diffpoints app\nelement vertex ${nv}\n` +
-    'property float x\nproperty float y\nproperty float z\n' +
-    `element face ${nf}\nproperty list uchar int vertex_indices\nend_header\n`;
-  const head = new TextEncoder().encode(header);
-  const out = new Uint8Array(head.length + 12 * nv + 13 * nf);
-  out.set(head);
-  const dv = new DataView(out.buffer);
-  let o = head.length;
-  for (let i = 0; i < 3 * nv; i++, o += 4) dv.setFloat32(o, position[i], true);
-  for (let t = 0; t < nf; t++) {
-    dv.setUint8(o++, 3);
-    for (let k = 0; k < 3; k++, o += 4) dv.setInt32(o, index[3 * t + k], true);
-  }
-  return out;
+  return { position: out.position, index: out.index, points: out.points };
 }

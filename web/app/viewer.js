@@ -13,12 +13,11 @@ import { concatChunks } from '../render/dp_decoder.js';
 import { DPMesh } from '../render/dp_mesh.js';
 import { createDPDrawable, loadDPShaders, DP_MODES, DEBUG_MODES } from '../render/dp_material.js';
 import { createNormalMapTexture } from '../render/normal_maps.js';
-import { createSplats, SPLAT_MODES } from '../render/splats.js';
+import { createSplats, SPLAT_MODES, SPLAT_NEIGHBOURS } from '../render/splats.js';
 import { createReferenceMesh, dominantColors } from '../render/reference_mesh.js';
 import { falseColorRange } from '../render/debug_views.js';
 import { makeCamera, boundsSphere, DEFAULT_VIEW, DEFAULT_FOV } from '../render/view.js';
 import { defaultLights, lightColors, MAX_LIGHTS, DEFAULT_SHININESS, DEFAULT_AMBIENT } from '../render/lights.js';
-import { splatRadiiAsync } from './knn.js';
 
 THREE.ColorManagement.enabled = false; // as render_page.js: colours are linear, unconverted
 
@@ -123,7 +122,8 @@ class Pane {
 export class Viewer {
   /**
    * @param {HTMLElement} container  the element the panes fill
-   * @param {{onStats?: Function, onError?: Function}} hooks
+   * @param {{onStats?: Function, onError?: Function, kthNeighbourDistances?: Function}} hooks
+   *   kthNeighbourDistances(position, k) → Promise<Float32Array>: the splat radii (the core)
    */
   constructor(container, hooks = {}) {
     this.container = container;
@@ -426,8 +426,15 @@ export class Viewer {
     }
     if (SPLAT_MODES.includes(mode)) {
       if (!sc.complete) return { note: `${MODE_LABELS[mode]}: waits for the whole scene…` };
-      sc.radii ??= splatRadiiAsync(sc.dps.position, 8);
-      const radii = await sc.radii;
+      if (!this.hooks.kthNeighbourDistances) return { note: `${MODE_LABELS[mode]}: needs the core for its radii` };
+      sc.radii ??= this.hooks.kthNeighbourDistances(sc.dps.position, SPLAT_NEIGHBOURS);
+      let radii;
+      try {
+        radii = await sc.radii;
+      } catch (e) {
+        sc.radii = null; // asked again the next time (a cancelled build restarts the core)
+        return { note: `${MODE_LABELS[mode]}: ${e.message}` };
+      }
       const dps = this._effective(sc);
       const sp = await createSplats(dps, { mode, rig, doubleSided, renderer: p.renderer, width: p.width, height: p.height, radii });
       return { draw: (r, c) => sp.draw(r, c), dispose: () => sp.dispose(), primitives: () => dps.count, unit: 'splats' };

@@ -4,8 +4,9 @@
 //
 // params: src (URL of a .dp file) or scene ('sphere:2000', 'torus:32x64', analytic.js),
 //   mode (dp dp-exact sp rp ep reference wireframe ku kv mean gauss rho), width, height,
-//   view ('az,el,dist'), path (dp_mesh.js), frames (timed frames), model (URL of a mesh
-//   for mode=reference: .obj), background ([r,g,b] 0..255), doubleSided, splat options,
+//   view ('az,el,dist'), path (dp_mesh.js), frames (timed frames), model (URL of the model
+//   for mode=reference, read by the core: .obj .ply .off .stl .bpt), modelName (its file
+//   name, for the format), background ([r,g,b] 0..255), doubleSided, splat options,
 //   lights (see rigFor), shininess, ambient.
 import * as THREE from 'three';
 import { DPDecoder, concatChunks } from './dp_decoder.js';
@@ -16,8 +17,7 @@ import { createNormalMapTexture } from './normal_maps.js';
 import { DPMesh, expandedCorners } from './dp_mesh.js';
 import { createDPDrawable, DP_MODES, DEBUG_MODES } from './dp_material.js';
 import { createReferenceMesh, dominantColors } from './reference_mesh.js';
-import { parseMeshFile } from './mesh_loader.js';
-import { createSplats, SPLAT_MODES } from './splats.js';
+import { createSplats, SPLAT_MODES, SPLAT_NEIGHBOURS } from './splats.js';
 import { falseColorRange } from './debug_views.js';
 
 export const MODES = [...DP_MODES, ...SPLAT_MODES, 'reference', ...DEBUG_MODES];
@@ -44,6 +44,16 @@ function rigFor(camera, p) {
   if (p.shininess !== undefined) rig.shininess = Number(p.shininess);
   if (p.ambient !== undefined) rig.ambient = Array.isArray(p.ambient) ? p.ambient.map(Number) : [0, 1, 2].map(() => Number(p.ambient));
   return rig;
+}
+
+// The core (the WebAssembly module the app runs in its worker), loaded on first use: it
+// reads the reference model and computes the splat radii.
+let corePromise = null;
+async function coreCall(fn, ...args) {
+  corePromise ??= import('/build/wasm/dpcore_web.mjs').then((m) => m.default({ print: () => {}, printErr: () => {} }));
+  const r = (await corePromise)[fn](...args);
+  if (!r.ok) throw new Error(r.error);
+  return r;
 }
 
 let renderer = null;
@@ -154,7 +164,11 @@ async function prepare(p) {
     stats.path = mesh.pathName;
     draw = () => dr.draw(r, camera);
   } else if (SPLAT_MODES.includes(mode)) {
-    const splats = await createSplats(dps, { mode, rig, doubleSided, renderer: r, width, height, path: p.path, ...(p.splat ?? {}) });
+    const k = p.splat?.k ?? SPLAT_NEIGHBOURS;
+    const t0 = performance.now();
+    const radii = (await coreCall('kthNeighbourDistances', dps.position, k)).distances;
+    stats.knnMs = performance.now() - t0;
+    const splats = await createSplats(dps, { mode, rig, doubleSided, renderer: r, width, height, path: p.path, ...(p.splat ?? {}), radii });
     if (sort) stats.sorted = splats.mesh.sortForView(camera.position.toArray());
     Object.assign(stats, splats.stats);
     draw = () => splats.draw(r, camera);
@@ -163,7 +177,7 @@ async function prepare(p) {
     if (p.model) {
       const res = await fetch(p.model);
       if (!res.ok) throw new Error(`${p.model}: HTTP ${res.status}`);
-      mesh = parseMeshFile(p.modelName ?? p.model, new Uint8Array(await res.arrayBuffer()));
+      mesh = (await coreCall('referenceGeometry', new Uint8Array(await res.arrayBuffer()), p.modelName ?? p.model)).reference;
     } else if (meshFn) {
       mesh = meshFn();
     } else {

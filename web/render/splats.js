@@ -1,6 +1,7 @@
 // The paper's splat baselines (SPEC §7), drawn from the same samples as the DPs (their
 // positions, normals and colours), each with a bounding-ball radius r = the distance to
-// its k-th nearest sample (neighbors.js; k = 8 by default) so the splats leave no holes:
+// its k-th nearest sample (k = SPLAT_NEIGHBOURS = 8; the core's kthNeighbourDistances,
+// wasm/src/neighbour_distances.h, computes them) so the splats leave no holes:
 //   sp  squares parallel to the view plane, z-buffered, no blending. The paper's "width
 //       equal to the radius" (half-width r/2) leaves holes on our test surfaces, so the
 //       default half-width is r (spScale = 1; pass spScale 0.5 for the literal reading)
@@ -15,9 +16,9 @@ import * as THREE from 'three';
 import { loadShaders } from './shader_sources.js';
 import { lightUniforms } from './lights.js';
 import { DPMesh, pathDefines } from './dp_mesh.js';
-import { kthNeighborDistances } from './neighbors.js';
 
 export const SPLAT_MODES = ['sp', 'rp', 'ep'];
+export const SPLAT_NEIGHBOURS = 8;
 export const MASK_RES = 32;
 export const MASK_LAYERS = 256;
 
@@ -57,26 +58,21 @@ function maskTexture() {
   return tex;
 }
 
-/** Bounding-ball radii: distance to the k-th nearest sample, times `scale`. */
-export function splatRadii(dps, k = 8, scale = 1) {
-  const r = kthNeighborDistances(dps.position, k);
-  if (scale !== 1) for (let i = 0; i < r.length; i++) r[i] *= scale;
-  return r;
-}
-
 /**
  * @param {object} dps  decoded DPs
- * @param {object} o  { mode, rig, doubleSided, width, height, k, radiusScale, spScale, depthOffset, path, radii }
+ * @param {object} o  { mode, rig, doubleSided, width, height, radii, k, radiusScale, spScale, depthOffset, path }
+ *   radii: Float32Array, the distance of each sample to its k-th nearest (k = SPLAT_NEIGHBOURS
+ *   unless o.k says otherwise), from the core; the bounding-ball radius is radii × radiusScale
  * @returns {{ draw(renderer, camera, bg), stats, dispose() }}
  */
 export async function createSplats(dps, o) {
   const mode = o.mode;
   if (!SPLAT_MODES.includes(mode)) throw new Error(`unknown splat mode '${mode}'`);
   sources ??= await loadShaders({ vert: 'splat.vert', frag: 'splat.frag', fsv: 'fullscreen.vert', norm: 'splat_normalize.frag' });
-  const k = o.k ?? 8;
-  const t0 = performance.now();
-  const radii = o.radii ?? splatRadii(dps, k, o.radiusScale ?? 1);
-  const knnMs = performance.now() - t0;
+  const k = o.k ?? SPLAT_NEIGHBOURS;
+  if (!(o.radii?.length === dps.count)) throw new Error(`${mode}: the splats need one radius a sample (the core's kthNeighbourDistances)`);
+  const scale = o.radiusScale ?? 1;
+  const radii = scale === 1 ? o.radii : o.radii.map((r) => r * scale);
   const mesh = new DPMesh(dps.count, { path: o.path ?? 'indexed' }).append({ ...dps, a: radii });
   const defines = { NUM_LIGHTS: o.rig.lights.length, ...pathDefines(mesh.pathName), [`SPLAT_${mode.toUpperCase()}`]: 1 };
   if (o.doubleSided) defines.DOUBLE_SIDED = 1;
@@ -92,7 +88,7 @@ export async function createSplats(dps, o) {
     glslVersion: THREE.GLSL3, vertexShader: sources.vert, fragmentShader: sources.frag,
     defines: { ...defines, ...extra }, uniforms, side: THREE.DoubleSide, ...props,
   });
-  const stats = { primitives: dps.count, k, knnMs, meanRadius: radii.reduce((s, x) => s + x, 0) / Math.max(1, radii.length) };
+  const stats = { primitives: dps.count, k, meanRadius: radii.reduce((s, x) => s + x, 0) / Math.max(1, radii.length) };
   if (mode !== 'ep') {
     const scene = new THREE.Scene();
     mesh.mesh.material = make({});
