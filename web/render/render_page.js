@@ -49,7 +49,7 @@ function rigFor(camera, p) {
 // reads the reference model and computes the splat radii.
 let corePromise = null;
 async function coreCall(fn, ...args) {
-  corePromise ??= import('/build/wasm/dpcore_web.mjs').then((m) => m.default({ print: () => {}, printErr: () => {} }));
+  corePromise ??= import('/wasm/dpcore_web.mjs').then((m) => m.default({ print: () => {}, printErr: () => {} }));
   const r = (await corePromise)[fn](...args);
   if (!r.ok) throw new Error(r.error);
   return r;
