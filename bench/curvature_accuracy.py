@@ -8,7 +8,7 @@ same analytic meshes, in one table.
                                         [--sizes 5000,20000,80000] [--out bench/out/curvature]
 
 curvature_bench builds each mesh (sphere, ellipsoid, torus, open cylinder, saddle;
-regular and jittered; three sizes), orients it, runs both of our estimators and writes
+regular, jittered and irregular; three sizes), orients it, runs both of our estimators and writes
 the mesh as OBJ with the exact and estimated values per vertex. This script runs
 igl.principal_curvature (libigl's quadric fitting, its default radius 5 and k-ring
 neighbourhood) on the same OBJ, and measures all three the same way:
@@ -71,7 +71,7 @@ def main():
     header = ("shape", "mesh", "target", "verts", "taubin", "quadric", "libigl",
               "taubin", "quadric", "libigl", "quadric", "libigl")
     sub = ("", "", "", "", "relRMS%", "relRMS%", "relRMS%", "dir.deg", "dir.deg", "dir.deg", "cpu ms", "cpu ms")
-    fmt = "{:<9} {:<8} {:>6} {:>6} | {:>8} {:>8} {:>8} | {:>7} {:>7} {:>7} | {:>7} {:>7}"
+    fmt = "{:<9} {:<9} {:>6} {:>6} | {:>8} {:>8} {:>8} | {:>7} {:>7} {:>7} | {:>7} {:>7}"
     print(fmt.format(*header))
     print(fmt.format(*sub))
     checked_sign = False

@@ -7,9 +7,11 @@
 // (differentiate ∇F·c' = 0 along a curve c), which is the sign rule of the estimators:
 // a sphere with outward normal has k = −1/R.
 // "Regular" meshes triangulate a structured grid with one diagonal throughout; "jittered"
-// ones move every vertex by up to 0.3 of a grid cell in parameter space (along the border
-// or cube edge only, on one; cube corners stay), which folds no triangle, and pick each
-// quad's diagonal at random, so valences range over about 4..8.
+// ones move every vertex by up to `jitter` grid cells in parameter space (along the border
+// or cube edge only, on one; cube corners stay) and pick each quad's diagonal at random,
+// so valences range over about 4..8. The default, kJitter = 0.3, folds no triangle;
+// kIrregular = 0.7 lets neighbours swap places, so some triangles fold and many are
+// slivers: the irregular meshes on which a curvature fit must stay robust.
 #pragma once
 #include <Eigen/Dense>
 #include <algorithm>
@@ -61,6 +63,10 @@ struct SurfacePoint {
   ExactCurvature exact;
 };
 
+// Jitter radii, in grid cells.
+inline constexpr double kJitter = 0.3;
+inline constexpr double kIrregular = 0.7;
+
 namespace detail {
 
 inline void add_vertex(AnalyticMesh& m, const SurfacePoint& p) {
@@ -96,12 +102,12 @@ struct GridFaces {
   }
 };
 
-// Uniform offset in the disc of radius 0.3.
-inline Eigen::Vector2d jitter(std::mt19937& rng) {
+// Uniform offset in the disc of radius `radius`.
+inline Eigen::Vector2d jitter(std::mt19937& rng, double radius) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (;;) {
     const Eigen::Vector2d d(u(rng), u(rng));
-    if (d.squaredNorm() <= 1.0) return 0.3 * d;
+    if (d.squaredNorm() <= 1.0) return radius * d;
   }
 }
 
@@ -110,7 +116,7 @@ inline Eigen::Vector2d jitter(std::mt19937& rng) {
 // A (ns × nt)-vertex grid over (s, t) in [0, 1]², periodic in s and/or t; `surf(s, t)`.
 template <class Surface>
 AnalyticMesh grid_mesh(const std::string& shape, int ns, int nt, bool periodic_s, bool periodic_t,
-                       bool jittered, unsigned seed, Surface surf) {
+                       bool jittered, unsigned seed, double jitter, Surface surf) {
   AnalyticMesh m;
   m.shape = shape;
   m.jittered = jittered;
@@ -122,7 +128,7 @@ AnalyticMesh grid_mesh(const std::string& shape, int ns, int nt, bool periodic_s
     for (int i = 0; i < ns; ++i) {
       double s = i * ds, t = j * dt;
       if (jittered) {
-        const Eigen::Vector2d d = detail::jitter(rng);
+        const Eigen::Vector2d d = detail::jitter(rng, jitter);
         const bool s_border = !periodic_s && (i == 0 || i == ns - 1);
         const bool t_border = !periodic_t && (j == 0 || j == nt - 1);
         if (!s_border) s += d.x() * ds;
@@ -145,7 +151,8 @@ AnalyticMesh grid_mesh(const std::string& shape, int ns, int nt, bool periodic_s
 // A cube's 6 faces, n × n quads each, pushed onto the unit sphere with the equal-angle
 // map tan(π/4·c), c in [−1, 1] (6n² + 2 vertices); `surf(unit_sphere_point)`.
 template <class Surface>
-AnalyticMesh cube_sphere_mesh(const std::string& shape, int n, bool jittered, unsigned seed, Surface surf) {
+AnalyticMesh cube_sphere_mesh(const std::string& shape, int n, bool jittered, unsigned seed, double jitter,
+                              Surface surf) {
   AnalyticMesh m;
   m.shape = shape;
   m.jittered = jittered;
@@ -159,7 +166,7 @@ AnalyticMesh cube_sphere_mesh(const std::string& shape, int n, bool jittered, un
       // along it; corners stay), then map: no triangle folds, as on a flat grid.
       double c[3] = {double(i), double(j), double(k)};
       if (jittered) {
-        const Eigen::Vector2d d = detail::jitter(rng);
+        const Eigen::Vector2d d = detail::jitter(rng, jitter);
         int used = 0;
         for (double& a : c)
           if (a != 0.0 && a != n) a += d(used++);
@@ -197,16 +204,18 @@ inline int cube_n(int target_vertices) {
   return std::max(2, int(std::lround(std::sqrt((target_vertices - 2) / 6.0))));
 }
 
-inline AnalyticMesh sphere(double radius, int target_vertices, bool jittered, unsigned seed = 1) {
-  return cube_sphere_mesh("sphere", cube_n(target_vertices), jittered, seed, [&](const Vec3& p) {
+inline AnalyticMesh sphere(double radius, int target_vertices, bool jittered, unsigned seed = 1,
+                           double jitter = kJitter) {
+  return cube_sphere_mesh("sphere", cube_n(target_vertices), jittered, seed, jitter, [&](const Vec3& p) {
     const Vec3 x = radius * p;
     return SurfacePoint{x, implicit_curvature(2.0 * x, 2.0 * Eigen::Matrix3d::Identity())};
   });
 }
 
 // x²/a² + y²/b² + z²/c² = 1.
-inline AnalyticMesh ellipsoid(const Vec3& axes, int target_vertices, bool jittered, unsigned seed = 1) {
-  return cube_sphere_mesh("ellipsoid", cube_n(target_vertices), jittered, seed, [&](const Vec3& p) {
+inline AnalyticMesh ellipsoid(const Vec3& axes, int target_vertices, bool jittered, unsigned seed = 1,
+                              double jitter = kJitter) {
+  return cube_sphere_mesh("ellipsoid", cube_n(target_vertices), jittered, seed, jitter, [&](const Vec3& p) {
     const Vec3 x = axes.cwiseProduct(p);
     const Vec3 inv2 = axes.cwiseProduct(axes).cwiseInverse();
     return SurfacePoint{x, implicit_curvature(2.0 * x.cwiseProduct(inv2), 2.0 * inv2.asDiagonal().toDenseMatrix())};
@@ -214,10 +223,11 @@ inline AnalyticMesh ellipsoid(const Vec3& axes, int target_vertices, bool jitter
 }
 
 // (ρ − R)² + z² = r², ρ = sqrt(x² + y²); cells about square on the outer equator.
-inline AnalyticMesh torus(double R, double r, int target_vertices, bool jittered, unsigned seed = 1) {
+inline AnalyticMesh torus(double R, double r, int target_vertices, bool jittered, unsigned seed = 1,
+                          double jitter = kJitter) {
   const int nt = std::max(3, int(std::lround(std::sqrt(target_vertices * r / R))));
   const int ns = std::max(3, int(std::lround(double(target_vertices) / nt)));
-  return grid_mesh("torus", ns, nt, true, true, jittered, seed, [&](double s, double t) {
+  return grid_mesh("torus", ns, nt, true, true, jittered, seed, jitter, [&](double s, double t) {
     const double th = 2.0 * M_PI * s, ph = 2.0 * M_PI * t;
     const Vec3 x((R + r * std::cos(ph)) * std::cos(th), (R + r * std::cos(ph)) * std::sin(th), r * std::sin(ph));
     const double rho = std::hypot(x.x(), x.y());
@@ -231,10 +241,11 @@ inline AnalyticMesh torus(double R, double r, int target_vertices, bool jittered
 }
 
 // Open tube x² + y² = R², |z| <= height/2, about square cells.
-inline AnalyticMesh cylinder(double R, double height, int target_vertices, bool jittered, unsigned seed = 1) {
+inline AnalyticMesh cylinder(double R, double height, int target_vertices, bool jittered, unsigned seed = 1,
+                             double jitter = kJitter) {
   const int ns = std::max(3, int(std::lround(std::sqrt(target_vertices * 2.0 * M_PI * R / height))));
   const int nt = std::max(2, int(std::lround(double(target_vertices) / ns)));
-  return grid_mesh("cylinder", ns, nt, true, false, jittered, seed, [&](double s, double t) {
+  return grid_mesh("cylinder", ns, nt, true, false, jittered, seed, jitter, [&](double s, double t) {
     const double th = 2.0 * M_PI * s;
     const Vec3 x(R * std::cos(th), R * std::sin(th), height * (t - 0.5));
     return SurfacePoint{x, implicit_curvature(Vec3(2.0 * x.x(), 2.0 * x.y(), 0.0),
@@ -243,9 +254,11 @@ inline AnalyticMesh cylinder(double R, double height, int target_vertices, bool 
 }
 
 // Height field z = c·(x² − y²)/2 over [−1, 1]², normal towards +z (c = 0: a plane).
-inline AnalyticMesh saddle(double c, int target_vertices, bool jittered, unsigned seed = 1) {
+inline AnalyticMesh saddle(double c, int target_vertices, bool jittered, unsigned seed = 1,
+                           double jitter = kJitter) {
   const int n = std::max(2, int(std::lround(std::sqrt(double(target_vertices)))));
-  return grid_mesh(c == 0.0 ? "plane" : "saddle", n, n, false, false, jittered, seed, [&](double s, double t) {
+  return grid_mesh(c == 0.0 ? "plane" : "saddle", n, n, false, false, jittered, seed, jitter,
+                   [&](double s, double t) {
     const double x = 2.0 * s - 1.0, y = 2.0 * t - 1.0;
     return SurfacePoint{Vec3(x, y, 0.5 * c * (x * x - y * y)),
                         implicit_curvature(Vec3(-c * x, c * y, 1.0), Vec3(-c, c, 0.0).asDiagonal().toDenseMatrix())};
@@ -284,6 +297,8 @@ inline void max_min(const PrincipalFrame& f, double& kmax, double& kmin, Vec3& d
 
 struct CurvatureError {
   double rel_rms = 0.0;         // sqrt(Σ (Δkmax² + Δkmin²) / Σ (kmax*² + kmin*²)); absolute on a plane
+  double rel_max = 0.0;         // max over vertices of max(|Δkmax|, |Δkmin|) / max(|kmax*|, |kmin*|)
+                                // (absolute where flat): the gross outliers
   double median_dir_deg = NAN;  // angle between kmax lines where kmax* − kmin* is clear
   size_t vertices = 0;          // measured (border neighbourhoods excluded on open meshes)
   size_t dir_vertices = 0;
@@ -308,6 +323,9 @@ inline CurvatureError curvature_error(const AnalyticMesh& m, const std::vector<P
     max_min(frames[i], kmax, kmin, dmax);
     num += (kmax - x.kmax) * (kmax - x.kmax) + (kmin - x.kmin) * (kmin - x.kmin);
     den += x.kmax * x.kmax + x.kmin * x.kmin;
+    const double size = std::max(std::abs(x.kmax), std::abs(x.kmin));
+    const double off = std::max(std::abs(kmax - x.kmax), std::abs(kmin - x.kmin));
+    e.rel_max = std::max(e.rel_max, size > 0.0 ? off / size : off);
     ++e.vertices;
     if (x.kmax - x.kmin > kClearAnisotropy * std::max(std::abs(x.kmax), std::abs(x.kmin)) && x.kmax - x.kmin > 0.0)
       angles.push_back(std::acos(std::min(1.0, std::abs(dmax.dot(x.dmax)))) * 180.0 / M_PI);

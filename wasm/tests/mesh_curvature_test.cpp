@@ -102,6 +102,31 @@ TEST(MeshCurvatureQuadric, OpenSurfacesAwayFromTheBorder) {
   }
 }
 
+TEST(MeshCurvatureQuadric, IrregularTorusHasNoGrossOutliers) {
+  // Jittered by 0.7 of a cell: folded triangles and slivers, whose angle-weighted vertex
+  // normals lie almost in the tangent plane. The fit must see that its frame is poor and
+  // refit (the first estimator gave k = 10⁴ where the truth is at most 1/0.35).
+  for (unsigned seed : {1u, 2u}) {
+    AnalyticMesh m = dp::analytic::torus(1.0, 0.35, 20000, true, seed, dp::analytic::kIrregular);
+    dp::orient_outward(m.mesh);
+    size_t folded = 0, bad_normals = 0;
+    for (auto f : m.mesh.faces())
+      folded += normal(m.mesh, f).dot(m.exact[m.mesh.fv_range(f).begin()->idx()].n) < 0.0;
+    for (auto v : m.mesh.vertices()) bad_normals += normal(m.mesh, v).dot(m.exact[v.idx()].n) < 0.5;
+    EXPECT_GT(folded, 100u) << seed;  // the mesh is as irregular as claimed
+    EXPECT_GT(bad_normals, 10u) << seed;
+
+    const auto frames = dp::quadric_curvature(m.mesh);
+    expect_valid_frames(frames);
+    const auto e = curvature_error(m, frames);
+    EXPECT_LE(e.rel_max, 0.5) << seed;
+    EXPECT_LE(e.rel_rms, 0.01) << seed;
+    size_t off_normal = 0;
+    for (auto v : m.mesh.vertices()) off_normal += frames[v.idx()].n.dot(m.exact[v.idx()].n) < std::cos(M_PI / 180.0);
+    EXPECT_EQ(off_normal, 0u) << seed;  // within 1°, outward
+  }
+}
+
 TEST(MeshCurvatureQuadric, SphereCurvatureIsMinusOneOverRadiusAndNormalIsExact) {
   const double R = 2.0;
   AnalyticMesh m = dp::analytic::sphere(R, 20000, true);

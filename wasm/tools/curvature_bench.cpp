@@ -2,10 +2,10 @@
 //
 //   curvature_bench [--sizes 5000,20000,80000] [--time-vertices 134359] [--out DIR]
 //
-// For each shape (sphere, ellipsoid, torus, open cylinder, saddle), regular and jittered,
-// at each size: orient_outward, then taubin_curvature and quadric_curvature, and a table
-// of relative RMS error of the signed (kmax, kmin), the median kmax-direction error and
-// the CPU time. Then both estimators' time on one jittered ellipsoid of --time-vertices.
+// For each shape (sphere, ellipsoid, torus, open cylinder, saddle), regular, jittered and
+// irregular (jittered by 0.3 and 0.7 of a cell: analytic_meshes.h), at each size: orient_outward, then taubin_curvature and quadric_curvature, and a table
+// of relative RMS error of the signed (kmax, kmin), the quadric's worst vertex (relative
+// error, analytic_meshes.h), the median kmax-direction error and the CPU time. Then both estimators' time on one jittered ellipsoid of --time-vertices.
 // With --out, each mesh is written as DIR/NAME.obj (after orientation) with
 // DIR/NAME.tsv, one row per vertex:
 //   excluded kmax* kmin* dmax*(3) | taubin kmax kmin dmax(3) | quadric kmax kmin dmax(3)
@@ -103,33 +103,41 @@ int main(int argc, char** argv) {
     manifest.open(std::filesystem::path(out) / "manifest.tsv");
   }
 
-  using Make = std::function<AnalyticMesh(int, bool)>;
+  using Make = std::function<AnalyticMesh(int, bool, double)>;
   const std::vector<Make> shapes{
-      [](int n, bool j) { return dp::analytic::sphere(1.0, n, j); },
-      [](int n, bool j) { return dp::analytic::ellipsoid(dp::Vec3(1.0, 0.7, 0.5), n, j); },
-      [](int n, bool j) { return dp::analytic::torus(1.0, 0.4, n, j); },
-      [](int n, bool j) { return dp::analytic::cylinder(1.0, 2.0, n, j); },
-      [](int n, bool j) { return dp::analytic::saddle(1.0, n, j); },
+      [](int n, bool j, double r) { return dp::analytic::sphere(1.0, n, j, 1, r); },
+      [](int n, bool j, double r) { return dp::analytic::ellipsoid(dp::Vec3(1.0, 0.7, 0.5), n, j, 1, r); },
+      [](int n, bool j, double r) { return dp::analytic::torus(1.0, 0.4, n, j, 1, r); },
+      [](int n, bool j, double r) { return dp::analytic::cylinder(1.0, 2.0, n, j, 1, r); },
+      [](int n, bool j, double r) { return dp::analytic::saddle(1.0, n, j, 1, r); },
   };
+  struct Kind {
+    const char* name;
+    bool jittered;
+    double jitter;
+  };
+  const Kind kinds[] = {{"regular", false, 0.0},
+                        {"jittered", true, dp::analytic::kJitter},
+                        {"irregular", true, dp::analytic::kIrregular}};
 
-  std::printf("%-9s %-8s %6s %7s | %8s %8s | %8s %8s | %8s %8s\n", "shape", "mesh", "target", "verts",
-              "taubin", "quadric", "taub.dir", "quad.dir", "taub.cpu", "quad.cpu");
-  std::printf("%-9s %-8s %6s %7s | %8s %8s | %8s %8s | %8s %8s\n", "", "", "", "", "relRMS%", "relRMS%", "med.deg",
-              "med.deg", "ms", "ms");
+  std::printf("%-9s %-9s %6s %7s | %8s %8s %8s | %8s %8s | %8s %8s\n", "shape", "mesh", "target", "verts",
+              "taubin", "quadric", "quadric", "taub.dir", "quad.dir", "taub.cpu", "quad.cpu");
+  std::printf("%-9s %-9s %6s %7s | %8s %8s %8s | %8s %8s | %8s %8s\n", "", "", "", "", "relRMS%", "relRMS%",
+              "max%", "med.deg", "med.deg", "ms", "ms");
   for (const Make& make : shapes) {
-    for (bool jittered : {false, true}) {
+    for (const Kind& k : kinds) {
       for (int n : sizes) {
-        AnalyticMesh m = make(n, jittered);
+        AnalyticMesh m = make(n, k.jittered, k.jitter);
         dp::orient_outward(m.mesh);
         std::vector<dp::PrincipalFrame> taubin, quadric;
         const double tt = cpu_ms([&] { taubin = dp::taubin_curvature(m.mesh); });
         const double tq = cpu_ms([&] { quadric = dp::quadric_curvature(m.mesh); });
         const auto et = dp::analytic::curvature_error(m, taubin);
         const auto eq = dp::analytic::curvature_error(m, quadric);
-        const char* kind = jittered ? "jittered" : "regular";
-        std::printf("%-9s %-8s %6d %7zu | %8.3f %8.3f | %8s %8s | %8.1f %8.1f\n", m.shape.c_str(), kind, n,
-                    m.mesh.n_vertices(), 100.0 * et.rel_rms, 100.0 * eq.rel_rms, dir_cell(et).c_str(),
-                    dir_cell(eq).c_str(), tt, tq);
+        const char* kind = k.name;
+        std::printf("%-9s %-9s %6d %7zu | %8.3f %8.3f %8.3g | %8s %8s | %8.1f %8.1f\n", m.shape.c_str(), kind, n,
+                    m.mesh.n_vertices(), 100.0 * et.rel_rms, 100.0 * eq.rel_rms, 100.0 * eq.rel_max,
+                    dir_cell(et).c_str(), dir_cell(eq).c_str(), tt, tq);
         std::fflush(stdout);
         if (!out.empty()) {
           const std::string name = m.shape + "_" + kind + "_" + std::to_string(n);
