@@ -1,11 +1,13 @@
 #include "fit_extents.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
 #include "dp_centre_tree.h"
+#include "dp_normal_field.h"
 
 namespace dp {
 
@@ -26,21 +28,38 @@ double depth_in(const DifferentialPoint& p, const Vec3& y) {
   return std::max(std::abs(d.dot(p.frame.u)) / p.a, std::abs(d.dot(p.frame.v)) / p.b);
 }
 
-// What r_p needs to hold the disc of piece y: half-extents |s1| + r_y and |s2| + r_y, and
-// for the depth test max(a, b) >= (|(y − x_p)·n_p| + r_y·sin θ) / depth, θ the angle
-// between the normals (the tilted disc leaves τ_p by that much at most).
-Eigen::Vector3d disc_need(const DifferentialPoint& p, const OrientedPoint& y, double depth) {
+// What r_p needs to hold the disc of piece y: the interval [s1 − r_y, s1 + r_y] along u
+// and [s2 − r_y, s2 + r_y] along v, and for the depth test max(a, b) >= (|(y − x_p)·n_p|
+// + r_y·sin θ) / depth, θ the angle between the normals (the tilted disc leaves τ_p by
+// that much at most).
+struct Need {
+  Eigen::Vector2d lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+  double depth = 0.0;
+  void add(const Need& o) {
+    lo = lo.cwiseMin(o.lo);
+    hi = hi.cwiseMax(o.hi);
+    depth = std::max(depth, o.depth);
+  }
+};
+
+Need disc_need(const DifferentialPoint& p, const OrientedPoint& y, double depth) {
   const Vec3 d = y.x - p.x;
   const double r = kRadiusSafety * y.r;
   const double sin_tilt = std::sqrt(std::max(0.0, 1.0 - std::pow(y.n.dot(p.frame.n), 2)));
-  return {std::abs(d.dot(p.frame.u)) + r, std::abs(d.dot(p.frame.v)) + r,
-          (std::abs(d.dot(p.frame.n)) + r * sin_tilt) / depth};
+  const Eigen::Vector2d s(d.dot(p.frame.u), d.dot(p.frame.v));
+  Need need;
+  need.lo = s.array() - r;
+  need.hi = s.array() + r;
+  need.depth = (std::abs(d.dot(p.frame.n)) + r * sin_tilt) / depth;
+  return need;
 }
 
 bool holds_disc(const DifferentialPoint& p, const OrientedPoint& y, double depth) {
   if (!(y.n.dot(p.frame.n) > 0.0)) return false;
-  const Eigen::Vector3d need = disc_need(p, y, depth);
-  return need[0] <= p.a && need[1] <= p.b && need[2] <= std::max(p.a, p.b);
+  const Need need = disc_need(p, y, depth);
+  const Eigen::Vector2d half(p.a, p.b);
+  return (need.lo.array() >= -half.array()).all() && (need.hi.array() <= half.array()).all() &&
+         need.depth <= std::max(p.a, p.b);
 }
 
 // The nanoflann result set of a radius search that keeps the deepest cover.
@@ -114,18 +133,43 @@ class FitIndex {
   double radius_sq_, depth_;
 };
 
-// The smallest rectangle within the bound that meets `need`; then the sides grow back,
-// the one with more room first, until the depth test holds (it held at the full size).
-void apply_need(const DifferentialPoint& bound, const Eigen::Vector3d& need, DifferentialPoint& p) {
-  double a = std::min(bound.a, need[0]), b = std::min(bound.b, need[1]);
-  const bool a_first = bound.a - a >= bound.b - b;
-  double& first = a_first ? a : b;
-  double& second = a_first ? b : a;
-  if (std::max(a, b) < need[2]) first = std::min(a_first ? bound.a : bound.b, std::max(first, need[2]));
-  if (std::max(a, b) < need[2]) second = std::min(a_first ? bound.b : bound.a, std::max(second, need[2]));
-  p.a = a;
-  p.b = b;
-  p.explicit_size = bound.explicit_size || a < bound.a || b < bound.b;
+// The smallest rectangle within the bound that holds `need`'s intervals, per axis
+// [lo, hi] ∩ [−a, a] of the bound; then the sides grow back within the bound, the one
+// with more room first, until the depth test holds (it held at the full size). Where the
+// intervals are off-centre (a DP on an open border covers one side only), the DP moves to
+// their centre (c1, c2) on its own osculating quadric, so that its rectangle stays on the
+// surface instead of reaching over the border:
+//   x' = x + c1·u + c2·v + ½(ku·c1² + kv·c2²)·n,   n' = N_p(c1, c2) (SPEC §2),
+// u' = u made orthogonal to n', v' = n' × u', curvatures kept (second order in c).
+void apply_need(const DifferentialPoint& bound, const Need& need, DifferentialPoint& p) {
+  const Eigen::Vector2d limit(bound.a, bound.b);
+  Eigen::Vector2d lo = need.lo.cwiseMax(-limit).cwiseMin(limit), hi = need.hi.cwiseMin(limit).cwiseMax(lo);
+  auto half = [&](int k) { return 0.5 * (hi[k] - lo[k]); };
+  // Grows axis k about its centre within the bound until it reaches `to`.
+  auto grow = [&](int k, double to) {
+    const double extra = std::max(0.0, to - half(k));
+    lo[k] = std::max(-limit[k], lo[k] - extra);
+    hi[k] = std::min(limit[k], hi[k] + extra);
+    if (half(k) < to) {  // one side met the bound: the other takes the rest
+      lo[k] = std::max(-limit[k], hi[k] - 2.0 * to);
+      hi[k] = std::min(limit[k], lo[k] + 2.0 * to);
+    }
+  };
+  const int first = limit[0] - half(0) >= limit[1] - half(1) ? 0 : 1;
+  if (std::max(half(0), half(1)) < need.depth) grow(first, need.depth);
+  if (std::max(half(0), half(1)) < need.depth) grow(1 - first, need.depth);
+
+  const Eigen::Vector2d c = 0.5 * (lo + hi);
+  p = bound;
+  p.a = half(0);
+  p.b = half(1);
+  p.explicit_size = bound.explicit_size || p.a < bound.a || p.b < bound.b;
+  if (c.isZero()) return;
+  const PrincipalFrame& f = bound.frame;
+  p.x = bound.x + c[0] * f.u + c[1] * f.v + 0.5 * (f.ku * c[0] * c[0] + f.kv * c[1] * c[1]) * f.n;
+  p.frame.n = normal_field(f, c[0], c[1]);
+  p.frame.u = (f.u - f.u.dot(p.frame.n) * p.frame.n).normalized();
+  p.frame.v = p.frame.n.cross(p.frame.u);
 }
 
 }  // namespace
@@ -141,7 +185,7 @@ FitReport fit_extents(std::vector<DifferentialPoint>& dps, const std::vector<Ori
   }
   const std::vector<DifferentialPoint> bounds = dps;
   const FitIndex index(bounds, depth);
-  std::vector<Eigen::Vector3d> need(dps.size(), Eigen::Vector3d::Zero());
+  std::vector<Need> need(dps.size());
   // Hands each piece to its deepest cover; returns how many no bound covers.
   auto assign = [&](const std::vector<OrientedPoint>& to_assign) {
     size_t uncovered = 0;
@@ -151,7 +195,7 @@ FitReport fit_extents(std::vector<DifferentialPoint>& dps, const std::vector<Ori
         ++uncovered;
         continue;
       }
-      need[i] = need[i].cwiseMax(disc_need(bounds[i], y, depth));
+      need[i].add(disc_need(bounds[i], y, depth));
       report.used[i] = true;
     }
     return uncovered;

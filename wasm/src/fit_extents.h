@@ -18,11 +18,12 @@ struct FitReport {
 // Each surface piece (centre y, normal, radius r_y) goes to the DP p that covers y
 // (as uncovered_samples defines it) most deeply, min max(|s1|/a_p, |s2|/b_p) with
 // (s1, s2) = ((y − x_p)·u_p, (y − x_p)·v_p); then every DP that received pieces keeps the
-// smallest centred rectangle that holds their discs, within its eps/delta rectangle (the
-// others cover nothing the rest need and end empty, a = b = 0, for the caller to drop):
-//   a_p ← min(a_p, max |s1| + r_y),   b_p ← min(b_p, max |s2| + r_y),
-// then one of them grows back (within its bound) until depth·max(a_p, b_p) still holds
-// the pieces' distance from τ_p. A piece's disc may overrun its DP's bound; so the check
+// smallest rectangle that holds their discs, within its eps/delta rectangle (the others
+// cover nothing the rest need and end empty, a = b = 0, for the caller to drop):
+//   [min s1 − r_y, max s1 + r_y] ∩ [−a_p, a_p] along u, likewise along v,
+// then one side grows back (within its bound) until depth·max(a_p, b_p) still holds the
+// pieces' distance from τ_p. An off-centre rectangle (a DP on an open border) moves its DP
+// to the rectangle's centre on the DP's osculating quadric (fit_extents.cpp). A piece's disc may overrun its DP's bound; so the check
 // samples (a finer set) that the fit left uncovered, though a bound covered them, are
 // handed out the same way, until none is left (at most a few rounds).
 // The pieces stay covered, while the rectangles stop reaching over creases, open

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -263,6 +264,45 @@ inline AnalyticMesh saddle(double c, int target_vertices, bool jittered, unsigne
     return SurfacePoint{Vec3(x, y, 0.5 * c * (x * x - y * y)),
                         implicit_curvature(Vec3(-c * x, c * y, 1.0), Vec3(-c, c, 0.0).asDiagonal().toDenseMatrix())};
   });
+}
+
+// The flat disc x² + y² <= R² on z = 0, normal +z: an n × n grid over the square mapped
+// onto the disc by (x, y) → (x·sqrt(1 − y²/2), y·sqrt(1 − x²/2)), smooth inside.
+inline AnalyticMesh flat_disk(double R, int target_vertices, bool jittered, unsigned seed = 1) {
+  const int n = std::max(2, int(std::lround(std::sqrt(double(target_vertices)))));
+  const ExactCurvature flat;
+  return grid_mesh("disk", n, n, false, false, jittered, seed, kJitter, [&](double s, double t) {
+    const double x = 2.0 * s - 1.0, y = 2.0 * t - 1.0;
+    return SurfacePoint{R * Vec3(x * std::sqrt(1.0 - 0.5 * y * y), y * std::sqrt(1.0 - 0.5 * x * x), 0.0), flat};
+  });
+}
+
+// The flat annulus r <= |(x, y)| <= R on z = 0, normal +z; cells about square at R.
+inline AnalyticMesh annulus(double r, double R, int target_vertices, bool jittered, unsigned seed = 1) {
+  const int nt = std::max(2, int(std::lround(std::sqrt(target_vertices * (R - r) / (2.0 * M_PI * R)))));
+  const int ns = std::max(3, int(std::lround(double(target_vertices) / nt)));
+  const ExactCurvature flat;
+  return grid_mesh("annulus", ns, nt, true, false, jittered, seed, kJitter, [&](double s, double t) {
+    const double th = 2.0 * M_PI * s, rho = r + (R - r) * t;
+    return SurfacePoint{Vec3(rho * std::cos(th), rho * std::sin(th), 0.0), flat};
+  });
+}
+
+// The mesh as OBJ text (v and f lines), for the readers and tools that take files.
+inline std::string obj_text(const TriMesh& mesh) {
+  std::string out;
+  char line[96];
+  for (auto vh : mesh.vertices()) {
+    const auto& p = mesh.point(vh);
+    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p[0], p[1], p[2]);
+    out += line;
+  }
+  for (auto fh : mesh.faces()) {
+    out += 'f';
+    for (auto vh : mesh.fv_range(fh)) out += ' ' + std::to_string(vh.idx() + 1);
+    out += '\n';
+  }
+  return out;
 }
 
 // Vertices within `rings` edges of a border (none on a closed mesh).

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
+#include "analytic_meshes.h"
 #include "build_pipeline.h"
 #include "coverage.h"
 #include "dp_file.h"
@@ -55,12 +57,24 @@ TEST(FitExtents, PlaneShrinksToAboutTheSpacing) {
   EXPECT_EQ(r.pieces, pieces.size());
   EXPECT_EQ(r.uncovered, 0u);
   EXPECT_EQ(r.unused, 0u);
+  // A piece counts with twice its radius (fit_extents.cpp): its disc reaches 0.0354.
+  const double reach = 2.0 * 0.025 / std::sqrt(2.0);
   for (const auto& d : dps) {
-    EXPECT_LE(d.a, 0.1);  // half a spacing plus a piece's radius (0.0177), far below 0.5
+    EXPECT_LE(d.a, 0.1);  // half a spacing plus a piece's disc, far below 0.5
     EXPECT_LE(d.b, 0.1);
-    EXPECT_GT(d.a, 0.05 - 1e-9);
+    EXPECT_GT(d.a, 0.045);
     EXPECT_TRUE(d.explicit_size);
+    EXPECT_EQ(d.frame.n, Vec3::UnitZ());
+    EXPECT_EQ(d.x.z(), 0.0);
+    // On the border the rectangle covers the inner side only: the DP moved inward, and
+    // it reaches over the border by a piece's disc at most (0.05 + 0.0354 before).
+    for (int k : {0, 1}) {
+      EXPECT_GE(d.x[k] - (k ? d.b : d.a), 0.0125 - reach - 1e-12);
+      EXPECT_LE(d.x[k] + (k ? d.b : d.a), 1.0 - 0.0125 + reach + 1e-12);
+    }
   }
+  EXPECT_GT(dps[0].x.x(), 0.01);  // the corner DP moved inward along both axes
+  EXPECT_GT(dps[0].x.y(), 0.01);
   EXPECT_TRUE(uncovered_samples(dps, pieces).empty());
   EXPECT_TRUE(uncovered_samples(dps, plane_pieces(97, 1.0)).empty());  // a finer check set
 }
@@ -137,6 +151,53 @@ TEST(FitExtents, FandiskMeshStaysCovered) {
   EXPECT_TRUE(std::includes(before.begin(), before.end(), after.begin(), after.end()))
       << before.size() << " uncovered before, " << after.size() << " after";
   EXPECT_LT(total_area(fitted.dps), total_area(plain.dps));
+}
+
+// Open borders in flat directions: delta-sized rectangles centred on border DPs reach over
+// the border by up to delta (√2·delta at a corner); fitted ones, moved to the middle of
+// what they cover, by a piece's disc (and, on a curved border, the corner of a square
+// set against a circle). Measured as the farthest any rectangle corner lies outside, on
+// these 10k-vertex meshes: disk 1.41 → 0.63 delta, annulus 1.41 → 0.50, open cylinder
+// 1.00 → 0.47 (centred fitted rectangles kept 1.40, 1.41 and 1.00; at 20k vertices the
+// moved ones reach 0.50, 0.33 and 0.31: the pieces are smaller).
+TEST(FitExtents, RectanglesStayInsideOpenBorders) {
+  struct Case {
+    analytic::AnalyticMesh m;
+    std::function<double(const Vec3&)> outside;  // distance beyond the border, 0 inside
+  };
+  const double R = 1.0, r = 0.5, h = 2.0;
+  std::vector<Case> cases;
+  cases.push_back({analytic::flat_disk(R, 10000, true),
+                   [&](const Vec3& c) { return std::max(0.0, std::hypot(c.x(), c.y()) - R); }});
+  cases.push_back({analytic::annulus(r, R, 10000, true), [&](const Vec3& c) {
+                     const double rho = std::hypot(c.x(), c.y());
+                     return std::max({0.0, rho - R, r - rho});
+                   }});
+  cases.push_back({analytic::cylinder(R, h, 10000, true),
+                   [&](const Vec3& c) { return std::max(0.0, std::abs(c.z()) - 0.5 * h); }});
+  for (const Case& c : cases) {
+    const std::string bytes = analytic::obj_text(c.m.mesh);
+    const std::string name = c.m.shape + ".obj";
+    {
+      BuildOptions options;
+      const BuildResult plain = build_differential_points(bytes, name, options);
+      options.fit = true;
+      const BuildResult fitted = build_differential_points(bytes, name, options);
+      auto worst = [&](const BuildResult& b) {
+        double w = 0.0;
+        for (const DifferentialPoint& d : b.dps)
+          for (double su : {-d.a, d.a})
+            for (double sv : {-d.b, d.b}) w = std::max(w, c.outside(d.x + su * d.frame.u + sv * d.frame.v));
+        return w / b.delta;
+      };
+      const double before = worst(plain), after = worst(fitted);
+      EXPECT_GT(before, 0.95) << c.m.shape;  // about delta, √2·delta at 45° on a circle
+      EXPECT_LT(after, 0.5 * before) << c.m.shape;
+      TriMesh mesh = read_mesh(bytes, name, nullptr);
+      orient_outward(mesh);
+      EXPECT_TRUE(uncovered_samples(fitted.dps, dense_mesh_samples(mesh)).empty()) << c.m.shape;
+    }
+  }
 }
 
 TEST(FitExtents, MeshPiecesTileEachTriangle) {

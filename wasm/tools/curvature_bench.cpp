@@ -39,18 +39,8 @@ double cpu_ms(F&& f) {
 
 void write_mesh(const std::filesystem::path& dir, const std::string& name, const AnalyticMesh& m,
                 const std::vector<dp::PrincipalFrame>& taubin, const std::vector<dp::PrincipalFrame>& quadric) {
-  std::ofstream obj(dir / (name + ".obj"));
+  std::ofstream(dir / (name + ".obj")) << dp::analytic::obj_text(m.mesh);
   char line[256];
-  for (auto vh : m.mesh.vertices()) {
-    const auto& p = m.mesh.point(vh);
-    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", p[0], p[1], p[2]);
-    obj << line;
-  }
-  for (auto fh : m.mesh.faces()) {
-    obj << 'f';
-    for (auto vh : m.mesh.fv_range(fh)) obj << ' ' << vh.idx() + 1;
-    obj << '\n';
-  }
   const std::vector<bool> skip = dp::analytic::near_border(m.mesh, dp::analytic::kBorderRings);
   std::ofstream tsv(dir / (name + ".tsv"));
   for (size_t i = 0; i < m.exact.size(); ++i) {
