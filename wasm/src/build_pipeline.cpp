@@ -48,6 +48,10 @@ void check_options(const BuildOptions& o, const std::string& name) {
     throw InputError(name + ": the neighbour ring must be 1 (8 neighbours) or 2 (24)");
   if (o.grid < 2 || o.grid > 4096)
     throw InputError(name + ": grid must be in [2, 4096], got " + std::to_string(o.grid));
+  if (o.levels < 1 || o.levels > 16)
+    throw InputError(name + ": levels must be in [1, 16], got " + std::to_string(o.levels));
+  if (o.levels > 1 && (!o.simplify || o.fit))
+    throw InputError(name + ": a hierarchy (levels > 1) is built by simplification, without fit");
 }
 
 // §IV-C: prunes the DPs their neighbours already cover; `kept` is ascending.
@@ -69,6 +73,27 @@ void fit_and_drop(BuildResult& r, const std::vector<OrientedPoint>& pieces,
     if (fit.used[i]) kept.push_back(uint32_t(i));
   keep_only(r.dps, kept);
   r.fit_dropped = fit.unused;
+}
+
+// Hierarchical builds size the samples for the first step of the hierarchy, a few sample
+// spacings wide (dp_hierarchy.h); flat builds at delta.
+double first_step_delta(const BuildOptions& o, const std::vector<Vec3>& points, BuildResult& r) {
+  if (o.levels <= 1) return r.delta;
+  r.start_doublings = start_doublings(r.delta, median_spacing(points));
+  return std::ldexp(r.delta, -r.start_doublings);
+}
+
+// The hierarchy from the sized samples in r.dps; its finest level becomes r.dps. Each step's
+// time is a stage of its own, "simplify_step_<j>" (step j at delta_0 · 2^j).
+void simplify_hierarchy(BuildResult& r, const BuildOptions& o,
+                        const std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>&)>& first_step,
+                        const ProgressFn& progress) {
+  const LevelProgress step_progress = [&](size_t step, size_t steps) { if (progress) progress("simplify", step, steps); };
+  r.levels = build_hierarchy(std::move(r.dps), r.eps, r.delta, r.start_doublings, o.levels, first_step,
+                             kSimplifyShrink, step_progress, &r.steps);
+  r.dps = r.levels[0].dps;
+  for (size_t j = 0; j < r.steps.size(); ++j)
+    r.timings_ms.push_back({"simplify_step_" + std::to_string(j), r.steps[j].ms});
 }
 
 SimplifyProgress simplify_progress(const ProgressFn& progress) {
@@ -108,19 +133,24 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
   for (size_t i = 0; i < samples.size(); ++i) points[i] = samples[i].x;
   bounding_box(points, r.bbox_min, r.bbox_max);
   r.delta = resolve_delta(o, r.bbox_min, r.bbox_max);
+  const double sizing_delta = first_step_delta(o, points, r);
   r.dps.resize(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) {
     DifferentialPoint& d = r.dps[i];
     d.x = samples[i].x;
     d.frame = samples[i].frame;
     d.src = samples[i].src;
-    const Eigen::Vector2d ab = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, r.delta);
+    const Eigen::Vector2d ab = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, sizing_delta);
     d.a = ab[0];
     d.b = ab[1];
   }
   clock.lap("sizing");
   if (progress) progress("sizing", samples.size(), samples.size());
-  if (o.simplify) {
+  if (o.simplify && o.levels > 1) {
+    simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps) {
+      return simplify_parametric(dps, o.grid, o.neighbour_ring, kSimplifyShrink); }, progress);
+    clock.lap("simplify");
+  } else if (o.simplify) {
     keep_only(r.dps, simplify_parametric(r.dps, o.grid, o.neighbour_ring, kSimplifyShrink,
                                          simplify_progress(progress)));
     clock.lap("simplify");
@@ -159,6 +189,7 @@ void build_mesh(std::string_view bytes, const std::string& name, const BuildOpti
   }
   bounding_box(points, r.bbox_min, r.bbox_max);
   r.delta = resolve_delta(o, r.bbox_min, r.bbox_max);
+  const double sizing_delta = first_step_delta(o, points, r);
   const bool colours = mesh.has_vertex_colors();
   r.dps.resize(mesh.n_vertices());
   for (auto vh : mesh.vertices()) {
@@ -166,7 +197,7 @@ void build_mesh(std::string_view bytes, const std::string& name, const BuildOpti
     d.x = points[vh.idx()];
     d.frame = frames[vh.idx()];
     d.src = {-1, vh.idx(), 0};
-    const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, r.delta);
+    const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, sizing_delta);
     const Eigen::Vector2d edges = vertex_cell_extents(mesh, vh, d.frame);
     // §IV-B: the smallest rectangle holding both; the file stores it where it grew.
     d.a = std::max(bound[0], edges[0]);
@@ -180,7 +211,11 @@ void build_mesh(std::string_view bytes, const std::string& name, const BuildOpti
   clock.lap("sizing");
   if (progress) progress("sizing", r.dps.size(), r.dps.size());
   r.samples = r.dps.size();
-  if (o.simplify) {
+  if (o.simplify && o.levels > 1) {
+    simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps) {
+      return simplify_mesh(dps, mesh, kSimplifyShrink); }, progress);
+    clock.lap("simplify");
+  } else if (o.simplify) {
     keep_only(r.dps, simplify_mesh(r.dps, mesh, kSimplifyShrink, simplify_progress(progress)));
     clock.lap("simplify");
   }

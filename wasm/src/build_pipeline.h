@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "differential_point.h"
+#include "dp_hierarchy.h"
 #include "mesh_reader.h"
 
 namespace dp {
@@ -24,6 +25,7 @@ struct BuildOptions {
   bool simplify = true;           // §IV-C
   int neighbour_ring = 1;         // initial N(p) on patches: 1 → the 8 grid neighbours, 2 → 24
   bool fit = false;               // fit_extents after simplification
+  int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels
 };
 
 struct StageTiming {
@@ -44,9 +46,15 @@ struct BuildResult {
   Vec3 bbox_max = Vec3::Zero();
   MeshReadReport mesh_report; // mesh inputs
   std::vector<StageTiming> timings_ms;
+  // Hierarchical builds (options.levels > 1): levels[k] at delta · 2^k, levels[0].dps == dps;
+  // the build started start_doublings steps below delta (steps: every step, finest first).
+  std::vector<DpLevel> levels;
+  int start_doublings = 0;
+  std::vector<HierarchyStep> steps;
 };
 
-// stage is one of "parse", "curvature", "sizing", "simplify", "fit", "encode".
+// stage is one of "parse", "curvature", "sizing", "simplify", "fit", "encode"; hierarchical
+// builds report "simplify" per step of the hierarchy (done steps of total).
 using ProgressFn = std::function<void(const char* stage, size_t done, size_t total)>;
 
 // Throws InputError for unreadable input or out-of-range options.

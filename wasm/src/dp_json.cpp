@@ -1,5 +1,7 @@
 #include "dp_json.h"
 
+#include "peak_memory.h"
+
 namespace dp {
 
 namespace {
@@ -8,7 +10,7 @@ nlohmann::json rgb_json(const Rgb8& c) { return {c[0], c[1], c[2]}; }
 const char* source_name(SourceKind k) { return k == SourceKind::Mesh ? "mesh" : "parametric"; }
 }  // namespace
 
-nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes) {
+nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes, size_t nodes) {
   nlohmann::json j;
   j["source"] = source_name(build.kind);
   j["samples"] = build.samples;
@@ -41,6 +43,16 @@ nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes) {
   nlohmann::json t = nlohmann::json::object();
   for (const auto& s : build.timings_ms) t[s.stage] = s.ms;
   j["timings_ms"] = t;
+  j["levels"] = build.levels.empty() ? size_t(1) : build.levels.size();
+  j["nodes"] = nodes;
+  j["peak_memory_bytes"] = peak_memory_bytes();
+  j["workers"] = 1;
+  if (!build.levels.empty()) {
+    nlohmann::json levels = nlohmann::json::array(), steps = nlohmann::json::array();
+    for (const DpLevel& l : build.levels) levels.push_back({{"delta", l.delta}, {"dps", l.dps.size()}});
+    for (const HierarchyStep& s : build.steps) steps.push_back({{"delta", s.delta}, {"dps", s.dps}, {"ms", s.ms}});
+    j["hierarchy"] = {{"start_doublings", build.start_doublings}, {"levels", levels}, {"steps", steps}};
+  }
   return j;
 }
 
@@ -59,6 +71,28 @@ nlohmann::json dp_header_json(const DpFileHeader& h, size_t file_bytes) {
           {"materials", h.materials.size()},
           {"bytes", file_bytes},
           {"bytes_per_dp", h.dp_count ? double(file_bytes) / h.dp_count : 0.0}};
+}
+
+nlohmann::json dp_hierarchy_header_json(const DpHierarchyFile& f, size_t file_bytes) {
+  nlohmann::json j = dp_header_json(f.header, file_bytes);
+  nlohmann::json levels = nlohmann::json::array(), nodes = nlohmann::json::array();
+  for (const DpLevelInfo& l : f.levels) levels.push_back({{"delta", l.delta}, {"dps", l.dp_count}});
+  for (size_t i = 0; i < f.nodes.size(); ++i) {
+    const DpNode& n = f.nodes[i];
+    nodes.push_back({{"level", n.level},
+                     {"parent", n.parent == kNoParent ? nlohmann::json(nullptr) : nlohmann::json(n.parent)},
+                     {"offset", n.offset},
+                     {"bytes", n.bytes},
+                     {"dps", n.dp_count},
+                     {"chunks", n.chunk_count},
+                     {"box", {vec_json(n.box_min.cast<double>()), vec_json(n.box_max.cast<double>())}},
+                     {"present", bool(f.present[i])}});
+  }
+  j["levels"] = levels;
+  j["nodes"] = nodes;
+  j["complete"] = f.incomplete.empty();
+  if (!f.incomplete.empty()) j["incomplete"] = f.incomplete;
+  return j;
 }
 
 nlohmann::json dp_point_json(const DifferentialPoint& d) {

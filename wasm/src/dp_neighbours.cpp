@@ -1,9 +1,11 @@
 #include "dp_neighbours.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "dp_centre_tree.h"
 #include "dp_overlap.h"
 
 namespace dp {
@@ -60,6 +62,56 @@ std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<Differentia
     for (auto w : mesh.vv_range(vh))
       if (w != vh && overlaps(rv, TangentRect(dps[w.idx()]))) out[vh.idx()].push_back(uint32_t(w.idx()));
   }
+  return out;
+}
+
+namespace {
+
+// A nanoflann result set that keeps every index within the radius (no sorting, no pairs).
+class WithinRadius {
+ public:
+  WithinRadius(double radius_sq, std::vector<uint32_t>& out) : radius_sq_(radius_sq), out_(out) {}
+  double worstDist() const { return radius_sq_; }
+  bool full() const { return true; }
+  bool addPoint(double, size_t i) {
+    out_.push_back(uint32_t(i));
+    return true;
+  }
+
+ private:
+  double radius_sq_;
+  std::vector<uint32_t>& out_;
+};
+
+}  // namespace
+
+std::vector<std::vector<uint32_t>> overlap_neighbours(const std::vector<DifferentialPoint>& dps) {
+  std::vector<std::vector<uint32_t>> out(dps.size());
+  if (dps.empty()) return out;
+  std::vector<double> reach(dps.size());
+  for (size_t k = 0; k < dps.size(); ++k) reach[k] = std::hypot(dps[k].a, dps[k].b);
+  const DpCentreCloud cloud{dps};
+  DpCentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  std::vector<uint32_t> near;
+  // Each pair is tested from the DP of larger reach (ties: the lower index): its search
+  // radius 2·reach covers reach_p + reach_q, so one search per DP finds every pair.
+  for (uint32_t p = 0; p < dps.size(); ++p) {
+    near.clear();
+    const double r = 2.0 * reach[p];
+    WithinRadius found(std::nextafter(r * r, INFINITY), near);
+    tree.findNeighbors(found, dps[p].x.data(), {});
+    const TangentRect rp(dps[p]);
+    for (uint32_t q : near) {
+      if (q == p || reach[q] > reach[p] || (reach[q] == reach[p] && q < p)) continue;
+      const DifferentialPoint& dq = dps[q];
+      if (dq.src.patch != dps[p].src.patch || !(dq.frame.n.dot(dps[p].frame.n) > 0.0)) continue;
+      if ((dq.x - dps[p].x).norm() > reach[p] + reach[q] || !overlaps(rp, TangentRect(dq))) continue;
+      out[p].push_back(q);
+      out[q].push_back(p);
+    }
+  }
+  for (auto& list : out) std::sort(list.begin(), list.end());
   return out;
 }
 

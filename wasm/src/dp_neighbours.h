@@ -18,4 +18,12 @@ std::vector<std::vector<uint32_t>> grid_neighbours(const std::vector<Differentia
 std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<DifferentialPoint>& dps,
                                                    const TriMesh& mesh);
 
+// Any DP set (a level of the hierarchy, dp_hierarchy.h): p and q are neighbours where their
+// centres lie within hypot(a_p, b_p) + hypot(a_q, b_q) of each other (no closer pair of
+// rectangles can miss), their normals face the same side (n_p·n_q > 0: the two sides of a
+// thin part never stand in for each other), they come from the same patch (parametric
+// DPs; patches are simplified each on its own) and Overlaps(p, q). Symmetric, each list
+// ascending.
+std::vector<std::vector<uint32_t>> overlap_neighbours(const std::vector<DifferentialPoint>& dps);
+
 }  // namespace dp

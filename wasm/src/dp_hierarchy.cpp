@@ -1,0 +1,125 @@
+#include "dp_hierarchy.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nanoflann.hpp>
+
+#include "dp_neighbours.h"
+#include "rectangle_size.h"
+#include "simplify.h"
+
+namespace dp {
+
+namespace {
+
+constexpr size_t kSpacingSample = 4096;
+
+struct PointCloud {
+  const std::vector<Vec3>& points;
+  size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(size_t i, size_t dim) const { return points[i][int(dim)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+using PointTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
+                                                      PointCloud, 3, size_t>;
+
+double median(std::vector<double> xs) {
+  std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+  return xs[xs.size() / 2];
+}
+
+// The DPs at `kept` (ascending).
+std::vector<DifferentialPoint> subset(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& kept) {
+  std::vector<DifferentialPoint> out;
+  out.reserve(kept.size());
+  for (uint32_t k : kept) out.push_back(dps[k]);
+  return out;
+}
+
+}  // namespace
+
+// A surface sampled at density 1/h² has, in a random subsample of m of its n points, a median
+// nearest-neighbour distance of sqrt(ln 2 / π) · h · sqrt(n / m) (Poisson points in the
+// plane): so h follows from m points alone, in O(m log m) rather than a tree over all n.
+double median_spacing(const std::vector<Vec3>& points) {
+  if (points.size() < 2) return 0.0;
+  std::vector<Vec3> sample;
+  if (points.size() <= kSpacingSample) {
+    sample = points;
+  } else {
+    // A fixed pseudo-random pick (64-bit LCG): a stride could follow a grid's rows.
+    uint64_t state = 0x9E3779B97F4A7C15ull;
+    sample.reserve(kSpacingSample);
+    for (size_t k = 0; k < kSpacingSample; ++k) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      sample.push_back(points[size_t((state >> 11) % points.size())]);
+    }
+  }
+  const PointCloud cloud{sample};
+  PointTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  std::vector<double> nearest;
+  nearest.reserve(sample.size());
+  for (const Vec3& p : sample) {
+    size_t index[2];
+    double dist_sq[2];
+    nanoflann::KNNResultSet<double, size_t> result(2);
+    result.init(index, dist_sq);
+    tree.findNeighbors(result, p.data(), {});
+    if (result.size() == 2 && dist_sq[1] > 0.0) nearest.push_back(std::sqrt(dist_sq[1]));
+  }
+  if (nearest.empty()) return 0.0;
+  const double m = double(sample.size()), n = double(points.size());
+  const double scale = points.size() <= kSpacingSample ? 1.0 : std::sqrt(m / n) / std::sqrt(std::log(2.0) / M_PI);
+  return median(std::move(nearest)) * scale;
+}
+
+int start_doublings(double delta, double spacing) {
+  if (!(spacing > 0.0) || !(delta > kStartSpacings * spacing)) return 0;
+  return int(std::floor(std::log2(delta / (kStartSpacings * spacing))));
+}
+
+void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double delta) {
+  for (DifferentialPoint& d : dps) {
+    const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, eps, delta);
+    d.a = std::max(d.a, bound[0]);
+    d.b = std::max(d.b, bound[1]);
+    d.explicit_size = d.a > bound[0] || d.b > bound[1];
+  }
+}
+
+std::vector<uint32_t> simplify_level(const std::vector<DifferentialPoint>& dps, double shrink) {
+  const std::vector<DifferentialPoint> small = shrink_rectangles(dps, shrink);
+  return simplify(small, overlap_neighbours(small));
+}
+
+std::vector<DpLevel> build_hierarchy(
+    std::vector<DifferentialPoint> dps, double eps, double delta, int start, int levels,
+    const std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>&)>& first_step,
+    double shrink, const LevelProgress& progress, std::vector<HierarchyStep>* steps) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<DpLevel> out;
+  const size_t total = size_t(start) + size_t(levels);
+  for (size_t step = 0; step < total; ++step) {
+    const auto t0 = Clock::now();
+    DpLevel level;
+    level.delta = std::ldexp(delta, int(step) - start);
+    if (step == 0) {
+      level.dps = subset(dps, first_step(dps));
+    } else {
+      grow_rectangles(dps, eps, level.delta);
+      level.dps = subset(dps, simplify_level(dps, shrink));
+    }
+    dps = level.dps;
+    if (steps)
+      steps->push_back({level.delta, level.dps.size(),
+                        std::chrono::duration<double, std::milli>(Clock::now() - t0).count()});
+    if (progress) progress(step + 1, total);
+    if (step >= size_t(start)) out.push_back(std::move(level));
+  }
+  return out;
+}
+
+}  // namespace dp

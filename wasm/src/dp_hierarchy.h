@@ -1,0 +1,63 @@
+// A hierarchy of DP sets (issue 14): levels each hole-free on its own, each coarser level a
+// subset of the one below it with its rectangles allowed to grow (delta doubled), simplified
+// by the paper's rules (§IV-C). The build starts below the user's delta, at rectangles a few
+// sample spacings wide, so every N(p) stays bounded and the cost grows linearly with the
+// samples, not with how many samples one user-delta rectangle spans.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "differential_point.h"
+
+namespace dp {
+
+// Level 0 of the build has rectangles at most this many median sample spacings wide
+// (half-extent delta_0 >= kStartSpacings · spacing): small enough that the one-ring (or the
+// grid neighbours) already holds about every DP a rectangle overlaps.
+inline constexpr double kStartSpacings = 2.0;
+
+struct DpLevel {
+  double delta = 0.0;                  // the level's maximum principal width
+  std::vector<DifferentialPoint> dps;  // at this level's sizes; src says which sample
+};
+
+// The median distance from a DP centre to its nearest other one, over a subsample of at most
+// 4,096 points taken at a fixed stride (deterministic); 0 for fewer than 2 points.
+double median_spacing(const std::vector<Vec3>& points);
+
+// The number J of doublings below `delta` the build starts at: the largest J >= 0 with
+// delta / 2^J >= kStartSpacings · spacing.
+int start_doublings(double delta, double spacing);
+
+// Each rectangle grown to at least error_bound_extents(ku, kv, eps, delta) (never shrunk:
+// what a DP covered at the level below it still covers); explicit_size where it stays larger
+// than that bound, so the file stores it (§VI).
+void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double delta);
+
+// One step up: the paper's greedy loop (§IV-C) on `dps` as sized, rectangles shrunk by
+// `shrink` for it, the initial N(p) from overlap_neighbours. Returns the kept indices, ascending.
+std::vector<uint32_t> simplify_level(const std::vector<DifferentialPoint>& dps, double shrink);
+
+// One step of the build: its delta, the DPs it kept and its time.
+struct HierarchyStep {
+  double delta = 0.0;
+  size_t dps = 0;
+  double ms = 0.0;
+};
+
+// Called after each step of the build with (step, steps).
+using LevelProgress = std::function<void(size_t step, size_t steps)>;
+
+// The whole hierarchy from `dps`, sized at delta_0 = delta / 2^start (start_doublings) and
+// simplified once by `first_step` (the one-ring or grid neighbours of the input): step j
+// grows the rectangles to delta_0 · 2^j (grow_rectangles) and simplifies with simplify_level.
+// Returns the `levels` levels at delta · 2^k, k = 0 … levels − 1, finest first; the steps below
+// `delta` only serve the build and are not kept (`steps`, if given, receives every step's
+// facts, finest first). Every level's DPs are a subset, by src, of the level before it.
+std::vector<DpLevel> build_hierarchy(
+    std::vector<DifferentialPoint> dps, double eps, double delta, int start, int levels,
+    const std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>&)>& first_step,
+    double shrink, const LevelProgress& progress = {}, std::vector<HierarchyStep>* steps = nullptr);
+
+}  // namespace dp

@@ -1,0 +1,11 @@
+// The most memory this process has held: resident set natively, linear memory in WebAssembly.
+#pragma once
+#include <cstddef>
+
+namespace dp {
+
+// Native: the peak resident set size (getrusage). WebAssembly: the size of the linear memory,
+// which only grows, so it is the peak of the heap (what counts against the 4 GB limit).
+size_t peak_memory_bytes();
+
+}  // namespace dp
