@@ -14,6 +14,8 @@ namespace dp {
 namespace {
 
 constexpr size_t kSpacingSample = 4096;
+// Step 0's delta in median sample spacings, at least (start_doublings).
+constexpr double kStartSpacings = 1.0;
 
 struct PointCloud {
   const std::vector<Vec3>& points;

@@ -1,8 +1,8 @@
 // A hierarchy of DP sets (issue 14): levels each hole-free on its own, each coarser level a
 // subset of the one below it with its rectangles allowed to grow (delta doubled), simplified
-// by the paper's rules (§IV-C). The build starts below the user's delta, at rectangles a few
-// sample spacings wide, so every N(p) stays bounded and the cost grows linearly with the
-// samples, not with how many samples one user-delta rectangle spans.
+// by the paper's rules (§IV-C). The build starts below the user's delta, at rectangles about
+// one sample spacing wide, so every N(p) stays bounded and the cost grows linearly with the
+// samples, not with how many samples one user-delta rectangle spans (docs/HIERARCHY.md).
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -11,11 +11,6 @@
 #include "differential_point.h"
 
 namespace dp {
-
-// Level 0 of the build has rectangles at most this many median sample spacings wide
-// (half-extent delta_0 >= kStartSpacings · spacing): small enough that the one-ring (or the
-// grid neighbours) already holds about every DP a rectangle overlaps.
-inline constexpr double kStartSpacings = 2.0;
 
 struct DpLevel {
   double delta = 0.0;                  // the level's maximum principal width
@@ -27,7 +22,11 @@ struct DpLevel {
 double median_spacing(const std::vector<Vec3>& points);
 
 // The number J of doublings below `delta` the build starts at: the largest J >= 0 with
-// delta / 2^J >= kStartSpacings · spacing.
+// delta / 2^J >= spacing. Step 0's rectangles are then between one and two median spacings
+// (about a vertex's cell), so the one-ring or the grid neighbours already hold about every
+// DP a rectangle overlaps, and each later step starts from DPs spaced for the step below.
+// On the 100k-vertex torus, starting at 2 spacings cost 5.1 s of CPU, 1 spacing 2.7 s and
+// half a spacing 2.9 s.
 int start_doublings(double delta, double spacing);
 
 // Each rectangle grown to at least error_bound_extents(ku, kv, eps, delta) (never shrunk:

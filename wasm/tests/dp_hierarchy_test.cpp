@@ -129,8 +129,8 @@ TEST(DpHierarchy, StartsAFewSpacingsWide) {
   EXPECT_GT(h, 0.007);
   EXPECT_LT(h, 0.014);
   EXPECT_EQ(start_doublings(0.01, 0.01), 0);
-  EXPECT_EQ(start_doublings(0.08, 0.01), 2);  // 0.08 / 4 = 0.02 = 2 spacings
-  EXPECT_EQ(start_doublings(0.079, 0.01), 1);
+  EXPECT_EQ(start_doublings(0.04, 0.01), 2);  // 0.04 / 4 = one spacing
+  EXPECT_EQ(start_doublings(0.039, 0.01), 1);
   EXPECT_EQ(start_doublings(1.0, 0.0), 0);
 }
 
