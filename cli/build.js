@@ -1,5 +1,5 @@
 // `diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N]
-//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--json]`
+//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--json]`
 // Writes the packed 13-byte encoding, or with --raw the 62-byte records (docs/FORMAT.md).
 import { writeFile } from 'node:fs/promises';
 import path from 'node:path';
@@ -8,7 +8,7 @@ import { callCore } from './core_node.js';
 import { UsageError, readInput, parseNumber } from './args.js';
 
 export const buildUsage =
-  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--json]';
+  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--json]';
 
 export async function buildCommand(argv) {
   const { values, positionals } = parseArgs({
@@ -24,6 +24,7 @@ export async function buildCommand(argv) {
       fit: { type: 'boolean', default: false },
       neighbours: { type: 'string' },
       raw: { type: 'boolean', default: false },
+      levels: { type: 'string' },
       json: { type: 'boolean', default: false },
     },
   });
@@ -36,6 +37,7 @@ export async function buildCommand(argv) {
   }
   if (values.eps !== undefined) options.eps = parseNumber('--eps', values.eps);
   if (values.delta !== undefined) options.delta = parseNumber('--delta', values.delta);
+  if (values.levels !== undefined) options.levels = parseNumber('--levels', values.levels, { integer: true });
   if (values.grid !== undefined) options.grid = parseNumber('--grid', values.grid, { integer: true });
   if (values.curvature !== undefined) {
     if (!['taubin', 'quadric'].includes(values.curvature)) {

@@ -1,21 +1,27 @@
-// `diffpoints inspect <file.dp> [--points]`: the header as JSON; with --points, one JSON
-// object per DP per line, decoded into world units.
+// `diffpoints inspect <file.dp> [--points] [--level K]`: the header as JSON (with a version-2
+// file's levels and nodes); with --points, one JSON object per DP per line, decoded into world
+// units: for a version-2 file what a viewer draws from the bytes present (each region's finest
+// node whose children have not all arrived), each DP with its level; --level K prints level K
+// alone. A version-2 file cut short says so on stderr.
 import { parseArgs } from 'node:util';
 import { callCore } from './core_node.js';
-import { UsageError, readInput } from './args.js';
+import { UsageError, readInput, parseNumber } from './args.js';
 
-export const inspectUsage = 'diffpoints inspect <file.dp> [--points]';
+export const inspectUsage = 'diffpoints inspect <file.dp> [--points] [--level K]';
 
 export async function inspectCommand(argv) {
   const { values, positionals } = parseArgs({
     args: argv,
     allowPositionals: true,
-    options: { points: { type: 'boolean', default: false } },
+    options: { points: { type: 'boolean', default: false }, level: { type: 'string' } },
   });
   if (positionals.length !== 1) throw new UsageError(inspectUsage);
   const file = positionals[0];
   const bytes = await readInput(file);
-  const result = await callCore('inspect', bytes, file, values.points);
+  const result = values.level !== undefined
+    ? await callCore('inspectLevel', bytes, file, parseNumber('--level', values.level, { integer: true }))
+    : await callCore('inspect', bytes, file, values.points);
+  if (result.incomplete) process.stderr.write(`${result.incomplete}\n`);
   process.stdout.write(result.header + '\n');
-  if (values.points) process.stdout.write(result.points);
+  if (values.points || values.level !== undefined) process.stdout.write(result.points);
 }

@@ -1,0 +1,81 @@
+// `diffpoints build --levels N` and `inspect` on version-2 files, end to end on the WebAssembly
+// core: a generated jittered torus (bench/make_scale_models.js), small enough for CI.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync, writeFileSync, statSync } from 'node:fs';
+import path from 'node:path';
+import { run, tempDir, lastJsonLine } from './cli_helpers.js';
+import { makeModel } from '../bench/make_scale_models.js';
+
+const dir = tempDir();
+const model = path.join(dir, 'torus.ply');
+writeFileSync(model, makeModel('torus', 20000, 3));
+const out = path.join(dir, 'torus.dp');
+const built = run(['build', model, '-o', out, '--levels', '3', '--delta', '0.1', '--eps', '0.05', '--json']);
+const report = built.code === 0 ? lastJsonLine(built.stdout) : null;
+
+const pointsOf = (stdout) => stdout.trim().split('\n').slice(1).map((l) => JSON.parse(l));
+
+test('build --levels 3 reports its levels, nodes, memory and steps', () => {
+  assert.equal(built.code, 0, built.stderr);
+  assert.equal(report.levels, 3);
+  assert.ok(report.nodes > 3, String(report.nodes));
+  assert.equal(report.workers, 1);
+  assert.ok(report.peak_memory_bytes > 1 << 20);
+  assert.equal(report.bytes, statSync(out).size);
+  const [l0, l1, l2] = report.hierarchy.levels;
+  assert.equal(report.dps, l0.dps);
+  assert.ok(l0.dps > l1.dps && l1.dps > l2.dps, JSON.stringify(report.hierarchy.levels));
+  assert.deepEqual(report.hierarchy.levels.map((l) => l.delta), [0.1, 0.2, 0.4]);
+  assert.ok(report.hierarchy.start_doublings >= 1);
+  for (let j = 0; j < report.hierarchy.steps.length; j++) assert.equal(typeof report.timings_ms[`simplify_step_${j}`], 'number');
+  assert.equal(typeof report.timings_ms.simplify, 'number');
+});
+
+test('the default build is still the flat version-1 file', () => {
+  const flat = path.join(dir, 'flat.dp');
+  const r = run(['build', model, '-o', flat, '--json']);
+  assert.equal(r.code, 0, r.stderr);
+  assert.equal(lastJsonLine(r.stdout).levels, 1);
+  assert.equal(lastJsonLine(r.stdout).nodes, 0);
+  assert.equal(readFileSync(flat).readUInt16LE(4), 1);
+  assert.equal(JSON.parse(run(['inspect', flat]).stdout).version, 1);
+});
+
+test('inspect prints the levels and nodes; --points is level 0 on a complete file', () => {
+  const h = run(['inspect', out]);
+  assert.equal(h.code, 0, h.stderr);
+  const header = JSON.parse(h.stdout);
+  assert.equal(header.version, 2);
+  assert.equal(header.complete, true);
+  assert.deepEqual(header.levels.map((l) => l.dps), report.hierarchy.levels.map((l) => l.dps));
+  assert.equal(header.nodes.length, report.nodes);
+  assert.equal(header.nodes[0].parent, null);
+  assert.equal(header.nodes[0].level, 2);
+  const p = run(['inspect', out, '--points']);
+  assert.equal(p.code, 0, p.stderr);
+  assert.equal(p.stderr, '');
+  const points = pointsOf(p.stdout);
+  assert.equal(points.length, report.dps);
+  assert.ok(points.every((d) => d.level === 0));
+  const two = pointsOf(run(['inspect', out, '--level', '2']).stdout);
+  assert.equal(two.length, report.hierarchy.levels[2].dps);
+  assert.ok(two.every((d) => d.level === 2));
+  assert.notEqual(run(['inspect', out, '--level', '3']).code, 0);
+});
+
+test('inspect --points on a partial download prints the coarser cut and says the file is incomplete', () => {
+  const bytes = readFileSync(out);
+  const header = JSON.parse(run(['inspect', out]).stdout);
+  // Cut in the middle of the first level-0 node: the coarsest two levels are whole.
+  const first0 = header.nodes.find((n) => n.level === 0);
+  const cut = path.join(dir, 'cut.dp');
+  writeFileSync(cut, bytes.subarray(0, first0.offset + Math.floor(first0.bytes / 2)));
+  const r = run(['inspect', cut, '--points']);
+  assert.equal(r.code, 0, r.stderr);
+  assert.match(r.stderr, /incomplete/);
+  const points = pointsOf(r.stdout);
+  assert.ok(points.length > 0);
+  assert.ok(points.every((d) => d.level === 1), 'level 1 stands in where level 0 has not arrived');
+  assert.equal(points.length, report.hierarchy.levels[1].dps);
+});
