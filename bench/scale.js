@@ -5,7 +5,7 @@
 // input sample, the peak memory, the DPs per level and the dense true-surface samples each
 // level leaves uncovered (native --holes, coverage.h). One worker: the pool does not exist yet.
 //   node bench/scale.js [--sizes 100k,250k,1m] [--shapes torus,bumpy-sphere] [--levels 1,4]
-//                       [--no-wasm] [--no-holes]
+//                       [--no-wasm] [--no-native] [--no-holes]
 // Sizes take k and m suffixes (4m and 10m are options, not defaults: minutes each). --levels
 // lists the modes: 1 is today's flat build, N > 1 a hierarchy of N levels. Models are cached
 // in bench/out/scale/ (ignored by git).
@@ -26,6 +26,7 @@ const { values } = parseArgs({
     shapes: { type: 'string', default: 'torus,bumpy-sphere' },
     levels: { type: 'string', default: '1,4' },
     'no-wasm': { type: 'boolean', default: false },
+    'no-native': { type: 'boolean', default: false },
     'no-holes': { type: 'boolean', default: false },
   },
 });
@@ -39,7 +40,7 @@ const perLevel = (report) => (report.hierarchy ? report.hierarchy.levels.map((l)
 // The command's JSON report, with cpu_ms: its own (dp_native: up to the end of the build) or
 // the process's user + system time from /usr/bin/time (the CLI: node's start and all).
 function run(command, args) {
-  const times = path.join(out, 'time.txt');
+  const times = path.join(out, `time-${process.pid}.txt`);
   const r = spawnSync('/usr/bin/time', ['-f', '%U %S', '-o', times, command, ...args], { encoding: 'utf8', maxBuffer: 1 << 26 });
   if (r.status !== 0) throw new Error(`${path.basename(command)} ${args.join(' ')}: ${r.stderr || r.error}`);
   const report = JSON.parse(r.stdout.trim().split('\n').pop());
@@ -57,9 +58,10 @@ for (const shape of shapes) {
     if (!existsSync(model)) writeFileSync(model, makeModel(shape, n));
     for (const levels of modes) {
       const flags = levels > 1 ? ['--levels', String(levels)] : [];
-      const nat = run(native, [model, '-o', path.join(out, 'native.dp'), ...flags, ...(values['no-holes'] ? [] : ['--holes'])]);
+      const nat = values['no-native'] ? null
+        : run(native, [model, '-o', path.join(out, 'native.dp'), ...flags, ...(values['no-holes'] ? [] : ['--holes'])]);
       const wasm = values['no-wasm'] ? null : run('node', [cli, 'build', model, '-o', path.join(out, 'wasm.dp'), '--json', ...flags]);
-      rows.push({ shape, n: nat.samples, levels, nat, wasm });
+      rows.push({ shape, n: (nat ?? wasm).samples, levels, nat: nat ?? wasm, natMissing: !nat, wasm });
       printRow(rows.at(-1));
     }
   }
@@ -77,11 +79,11 @@ function header() {
 
 function printRow(r) {
   if (rows.length === 1) header();
-  const natMs = buildMs(r.nat), wasmMs = r.wasm ? buildMs(r.wasm) : NaN;
+  const natMs = r.natMissing ? NaN : buildMs(r.nat), wasmMs = r.wasm ? buildMs(r.wasm) : NaN;
   console.log([r.shape.padEnd(12), String(r.n).padStart(9), String(r.levels).padStart(6),
     String(r.nat.hierarchy ? r.nat.hierarchy.start_doublings : '-').padStart(5),
     (natMs / 1e3).toFixed(2).padStart(9), ((natMs * 1e3) / r.n).toFixed(1).padStart(6),
-    (r.nat.peak_memory_bytes / 2 ** 20).toFixed(0).padStart(7),
+    (r.natMissing ? NaN : r.nat.peak_memory_bytes / 2 ** 20).toFixed(0).padStart(7),
     (wasmMs / 1e3).toFixed(2).padStart(8), ((wasmMs * 1e3) / r.n).toFixed(1).padStart(6),
     (r.wasm ? r.wasm.peak_memory_bytes / 2 ** 20 : NaN).toFixed(0).padStart(8),
     ' ', perLevel(r.nat).join(' '), '|', (r.nat.uncovered ?? ['-']).join(' ')].join(' '));
@@ -97,7 +99,8 @@ function printRatios() {
       const [a, b] = [mine[0], mine.at(-1)];
       const ratio = (rep) => (buildMs(rep(b)) / b.n) / (buildMs(rep(a)) / a.n);
       const wasm = a.wasm && b.wasm ? ratio((r) => r.wasm).toFixed(2) : '-';
-      console.log(`  ${shape} levels ${levels}: ${b.n} / ${a.n} vertices: native ${ratio((r) => r.nat).toFixed(2)}, wasm ${wasm}`);
+      const nat = a.natMissing ? '-' : ratio((r) => r.nat).toFixed(2);
+      console.log(`  ${shape} levels ${levels}: ${b.n} / ${a.n} vertices: native ${nat}, wasm ${wasm}`);
     }
   }
 }
