@@ -19,6 +19,8 @@ uint64_t morton(uint32_t x, uint32_t y, uint32_t z, int depth) {
   return code;
 }
 
+constexpr int kMaxDepth = 21;
+
 }  // namespace
 
 double dp_reach(const DifferentialPoint& d) {
@@ -36,11 +38,26 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
   // d0: a surface's DPs spread over about 4^d of the 8^d cells of depth d.
   int d0 = 0;
   while (d0 < 10 && double(levels.back().size()) / std::pow(4.0, d0) > double(kNodeTargetDps)) ++d0;
+  // One depth deeper a finer level, but never cells narrower than twice the reach of the
+  // level's 90th-percentile DP (where rectangles stop shrinking, at curvature or a mesh's
+  // cells, the ring would copy a DP into ever more cells), nor deeper than 21 (63-bit codes).
+  std::vector<int> depth(count);
+  for (int k = count - 1; k >= 0; --k) {
+    std::vector<double> reach;
+    for (const DifferentialPoint& d : levels[k]) reach.push_back(dp_reach(d));
+    int cap = kMaxDepth;
+    if (!reach.empty()) {
+      std::nth_element(reach.begin(), reach.begin() + reach.size() * 9 / 10, reach.end());
+      const double r90 = reach[reach.size() * 9 / 10];
+      if (r90 > 0.0) cap = std::clamp(int(std::floor(std::log2(side / (2.0 * r90)))), 0, kMaxDepth);
+    }
+    const int wanted = k == count - 1 ? std::min(d0, cap) : std::min(depth[k + 1] + 1, cap);
+    depth[k] = k == count - 1 ? wanted : std::max(wanted, depth[k + 1]);
+  }
   // (level, cell code) → node, coarsest level first; std::map keeps each level in Morton order.
   std::vector<std::map<uint64_t, std::vector<uint32_t>>> cells(count);
   for (int k = 0; k < count; ++k) {
-    const int depth = d0 + (count - 1 - k);
-    const uint32_t n = 1u << depth;
+    const uint32_t n = 1u << depth[k];
     const auto cell_of = [&](double x, int a) { return uint32_t(std::clamp((x - bbox_min[a]) / side * n, 0.0, double(n - 1))); };
     for (uint32_t i = 0; i < levels[k].size(); ++i) {
       const DifferentialPoint& d = levels[k][i];
@@ -52,23 +69,25 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
       }
       for (uint32_t z = lo[2]; z <= hi[2]; ++z)
         for (uint32_t y = lo[1]; y <= hi[1]; ++y)
-          for (uint32_t x = lo[0]; x <= hi[0]; ++x) cells[k][morton(x, y, z, depth)].push_back(i);
+          for (uint32_t x = lo[0]; x <= hi[0]; ++x) cells[k][morton(x, y, z, depth[k])].push_back(i);
     }
   }
+  // The parent's cell: the code with the extra depths' bits dropped (none where two levels
+  // share a depth, and then a node has one child).
+  const auto parent_code = [&](int k, uint64_t code) { return code >> (3 * (depth[k] - depth[k + 1])); };
   // Cells of coarser levels that hold no DPs but contain finer ones: empty parents.
   for (int k = 0; k + 1 < count; ++k)
-    for (const auto& entry : cells[k]) cells[k + 1].try_emplace(entry.first >> 3);
+    for (const auto& entry : cells[k]) cells[k + 1].try_emplace(parent_code(k, entry.first));
   std::vector<std::map<uint64_t, uint32_t>> index(count);
   for (int k = count - 1; k >= 0; --k) {
-    const int depth = d0 + (count - 1 - k);
-    const double cell = side / double(1u << depth);
+    const double cell = side / double(1u << depth[k]);
     for (auto& [code, list] : cells[k]) {
       DpNode node;
       node.level = uint8_t(k);
       node.dp_count = uint32_t(list.size());
-      node.parent = k + 1 < count ? index[k + 1].at(code >> 3) : kNoParent;
+      node.parent = k + 1 < count ? index[k + 1].at(parent_code(k, code)) : kNoParent;
       uint32_t c[3] = {0, 0, 0};
-      for (int b = 0; b < depth; ++b)
+      for (int b = 0; b < depth[k]; ++b)
         for (int a = 0; a < 3; ++a) c[a] |= uint32_t(code >> (3 * b + a) & 1) << b;
       for (int a = 0; a < 3; ++a) {
         node.box_min[a] = float(bbox_min[a] + c[a] * cell);

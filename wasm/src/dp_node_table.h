@@ -1,7 +1,7 @@
 // The node table of a version-2 .dp file (docs/FORMAT.md): an octree over the levels of a DP
 // hierarchy. The coarsest level's nodes are cells of depth d0 of the cube around the bounding
-// box, and each finer level one depth deeper, so a node's children are the nodes of the level
-// below inside its cell (at most 8). A DP belongs to every cell its reach meets (an overlap
+// box, and each finer level one depth deeper (or as deep, where its rectangles stop
+// shrinking), so a node's children are the nodes of the level below inside its cell. A DP belongs to every cell its reach meets (an overlap
 // ring): whatever a level covers inside a cell, that cell's node covers on its own, so a cut
 // that draws some regions at one level and their neighbours at another has no seam holes.
 #pragma once
@@ -43,7 +43,7 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
                       const Vec3& bbox_max, std::vector<DpNode>& nodes,
                       std::vector<std::vector<uint32_t>>& members);
 
-// Children of each node (indices, ascending).
+// Children of each node (indices, ascending): up to 8, or 1 where two levels share a depth.
 std::vector<std::vector<uint32_t>> node_children(const std::vector<DpNode>& nodes);
 
 // What a viewer draws from the nodes it has, with no budget: from each root, a node's children

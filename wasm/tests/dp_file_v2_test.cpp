@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <map>
+#include <random>
 #include <set>
 
 #include "analytic_meshes.h"
@@ -146,6 +147,40 @@ TEST(DpFileV2, ACorruptNodeEndsTheFileThere) {
   std::vector<uint8_t> longer = b.file;
   longer.push_back(0);
   EXPECT_THROW(read_dp_hierarchy_file(view(longer, longer.size()), "t.dp"), InputError);
+}
+
+TEST(DpNodeTable, RectanglesThatStopShrinkingKeepTheRingSmall) {
+  // Ten levels of the same 2,000 DPs (a = b = 0.1 on the unit sphere): one depth deeper a level
+  // would make level 0's cells 512 times narrower than the coarsest's, and copy each DP into
+  // thousands of them.
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g;
+  std::vector<DifferentialPoint> dps(2000);
+  for (size_t i = 0; i < dps.size(); ++i) {
+    dps[i].x = Vec3(g(rng), g(rng), g(rng)).normalized();
+    dps[i].frame.n = dps[i].x;
+    dps[i].a = dps[i].b = 0.1;
+    dps[i].src.i = int(i);
+  }
+  const std::vector<std::vector<DifferentialPoint>> levels(10, dps);
+  std::vector<DpNode> nodes;
+  std::vector<std::vector<uint32_t>> members;
+  build_node_table(levels, Vec3::Constant(-1), Vec3::Constant(1), nodes, members);
+  std::vector<size_t> records(10, 0);
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    records[nodes[i].level] += members[i].size();
+    if (nodes[i].parent != kNoParent) {
+      const DpNode& p = nodes[nodes[i].parent];
+      EXPECT_EQ(p.level, nodes[i].level + 1);
+      EXPECT_TRUE((nodes[i].box_min.array() >= p.box_min.array()).all() && (nodes[i].box_max.array() <= p.box_max.array()).all());
+    }
+  }
+  for (size_t r : records) {
+    EXPECT_GE(r, dps.size());
+    EXPECT_LE(r, 8 * dps.size());
+  }
+  const std::vector<uint32_t> cut = drawn_cut(nodes, std::vector<bool>(nodes.size(), true));
+  for (uint32_t i : cut) EXPECT_EQ(nodes[i].level, 0);
 }
 
 TEST(DpFileV2, VersionOneFilesStayVersionOne) {
