@@ -86,8 +86,7 @@ TEST(DpHierarchy, EveryLevelIsHoleFreeNestedAndGrowing) {
 
 TEST(DpHierarchy, PatchesStayHoleFreeAndApart) {
   // The teapot's 32 patches at grid 24: levels never join DPs of two patches, and stay hole-free.
-  const std::string bytes = slurp(std::string(DP_MODELS_DIR) + "/teapot.bpt");
-  ASSERT_FALSE(bytes.empty()) << "tests/fixtures/models/teapot.bpt is missing";
+  const std::string bytes = read_test_model("teapot.bpt");
   BuildOptions options;
   options.grid = 24;
   options.delta = 0.3;
