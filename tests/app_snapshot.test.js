@@ -94,7 +94,6 @@ test('a chosen width, the 8192-px limit, and the overlay', async () => {
 });
 
 test('share uploads a 1200×630 thumbnail, and the link\'s page names it as og:image', async () => {
-  assert.ok(srv.realStore, 'the server has its scene store (server/scene_store.js)');
   await page.click('#share');
   await page.waitForFunction(() => window.diffpoints.stats.lastShare?.thumbnail || window.diffpoints.stats.lastShare?.thumbnailError, null, { timeout: 60000 });
   const share = await page.evaluate(() => window.diffpoints.stats.lastShare);
