@@ -14,6 +14,7 @@ import { uploadScene, shareLink } from './app/share.js';
 import { decodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
 import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
+import { undrawableReason } from './render/drawable_range.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,
 } from './app/ui.js';
@@ -106,6 +107,8 @@ async function loadDP(reader, meta) {
     result = await streamDP(reader, {
       isCancelled: cancelled,
       onHeader: (header) => {
+        const undrawable = undrawableReason(header);
+        if (undrawable) throw new Error(`cannot be shown: ${undrawable}`);
         // from here on the new scene replaces the old one
         hook.streaming = true;
         hook.bytes = 0;
@@ -200,7 +203,9 @@ async function loadDP(reader, meta) {
   updateButtons();
   updateBuildable();
   const h = result.header;
-  showMessage(meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`);
+  const done = meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  // what the link got wrong stays in view after the scene it opened has loaded
+  showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote);
   renderStats();
   return true;
 }
@@ -435,7 +440,8 @@ if (!viewer.ok) {
   } catch (e) {
     showMessage(e.message, true);
   }
-  if (hashState.ignored.length) showMessage(`ignored malformed link parameters: ${hashState.ignored.join(', ')}`, true);
+  const linkNote = hashState.ignored.length ? `ignored malformed link parameters: ${hashState.ignored.join(', ')}` : '';
+  if (linkNote) showMessage(linkNote, true);
   panel.refresh();
   updateBuildable();
   const id = sceneIdFrom(location.search);
@@ -444,7 +450,7 @@ if (!viewer.ok) {
     showViewportMessage('this link names no valid scene (?scene=<id>)', true);
     showMessage('bad ?scene= parameter', true);
   } else if (id) {
-    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id });
+    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id, linkNote });
   } else {
     const src = DEFAULT_SCENE.source;
     const reference = () => fetch(src.url).then((r) => {
@@ -453,7 +459,7 @@ if (!viewer.ok) {
     }).then((b) => parseReference(src.name, new Uint8Array(b)));
     let refPromise = null;
     streamURL(DEFAULT_SCENE.url, {
-      name: DEFAULT_SCENE.name, viewState: vs,
+      name: DEFAULT_SCENE.name, viewState: vs, linkNote,
       source: { name: src.name, url: src.url, coreName: src.name, reference: () => (refPromise ??= reference()) },
       reference: () => (refPromise ??= reference()),
     });

@@ -21,6 +21,18 @@ function numbers(text, n) {
   return v.length === n && v.every(Number.isFinite) ? v : null;
 }
 
+// The renderer works in 32-bit floats and squares camera-space distances: a camera
+// coordinate past MAX_CAMERA_COORDINATE overflows there (a blank view), and a position
+// within float rounding of its target has no view direction.
+export const MAX_CAMERA_COORDINATE = 1e18;
+
+/** [px, py, pz, tx, ty, tz] → whether the renderer can look from p at t. */
+export function usableCamera(v) {
+  if (!v.every((x) => Math.abs(x) <= MAX_CAMERA_COORDINATE)) return false;
+  const distance = Math.hypot(v[0] - v[3], v[1] - v[4], v[2] - v[5]);
+  return distance > 1e-6 * Math.max(...v.map(Math.abs)) && distance > 0;
+}
+
 /** state → 'mode=dp&cam=…' (no leading '#'). */
 export function encodeHash(state) {
   const p = new URLSearchParams();
@@ -68,7 +80,7 @@ export function decodeHash(hash, { modes = null, baselines = null } = {}) {
   if (p.has('ds')) out.doubleSided = p.get('ds') === '1';
   if (p.has('cam')) {
     const v = numbers(p.get('cam'), 6);
-    if (v && (v[0] !== v[3] || v[1] !== v[4] || v[2] !== v[5])) out.camera = { position: v.slice(0, 3), target: v.slice(3) };
+    if (v && usableCamera(v)) out.camera = { position: v.slice(0, 3), target: v.slice(3) };
     else bad('cam');
   }
   if (p.has('lights')) {

@@ -22,6 +22,12 @@ export const FLAG_SIZED_RECORDS = 1; // header flag: parametric packed records c
 export const SOURCE_STEPS = 0;
 export const SOURCE_BITMASK = 1;
 const NO_MATERIAL = 0xffffffff;
+// Bounds on decoded values (docs/FORMAT.md "Validation", as wasm/src/dp_file.h): delta is
+// at most MAX_EXTENT_SCALE bounding-box diagonals, a half-extent at most MAX_EXTENT_SCALE
+// times the larger of delta and the diagonal; frames are orthonormal to FRAME_TOLERANCE.
+export const MAX_EXTENT_SCALE = 256;
+export const FRAME_TOLERANCE = 1e-3;
+const F32_MAX = 3.4028234663852886e38;
 
 const CRC_TABLE = (() => {
   const t = new Uint32Array(256);
@@ -61,6 +67,43 @@ export function rhoOf(ku, kv) {
   if (ku === 0) return kv === 0 ? 1 : Math.sign(kv);
   const r = kv / ku;
   return r > 1 ? 1 : r < -1 ? -1 : r;
+}
+
+/** Why the header's values describe no drawable box, or null. */
+export function headerValueProblem(h) {
+  const diagonal = Math.hypot(h.bboxMax[0] - h.bboxMin[0], h.bboxMax[1] - h.bboxMin[1], h.bboxMax[2] - h.bboxMin[2]);
+  if (!(diagonal > 0)) return 'the bounding box has no extent (its maximum equals its minimum)';
+  if (!(diagonal <= F32_MAX)) return "the bounding box's diagonal overflows a 32-bit float";
+  if (!(h.delta <= MAX_EXTENT_SCALE * diagonal)) return 'delta is more than 256 bounding-box diagonals';
+  return null;
+}
+
+const unitish = (x, y, z) => Math.abs(Math.hypot(x, y, z) - 1) <= FRAME_TOLERANCE; // false for NaN
+
+/**
+ * Why DP k of a decoded chunk `o` breaks the header's bounds (non-finite or outside the
+ * box, a frame that is not orthonormal, a half-extent not in (0, bound]), or null.
+ * The chunk's arrays are f32: a value past the largest float is Infinity there.
+ */
+export function dpValueProblem(o, k, h) {
+  const slack = 1e-6 * h.diagonal;
+  for (let c = 0; c < 3; c++) {
+    const x = o.position[3 * k + c];
+    if (!(x >= h.bboxMin[c] - slack && x <= h.bboxMax[c] + slack)) return 'position outside the bounding box';
+  }
+  const [ux, uy, uz] = o.u.subarray(3 * k, 3 * k + 3), [vx, vy, vz] = o.v.subarray(3 * k, 3 * k + 3);
+  const [nx, ny, nz] = o.n.subarray(3 * k, 3 * k + 3);
+  const handed = nx * (uy * vz - uz * vy) + ny * (uz * vx - ux * vz) + nz * (ux * vy - uy * vx);
+  if (!unitish(ux, uy, uz) || !unitish(vx, vy, vz) || !unitish(nx, ny, nz) ||
+      !(Math.abs(ux * vx + uy * vy + uz * vz) <= FRAME_TOLERANCE) || !(handed >= 1 - FRAME_TOLERANCE)) {
+    return 'degenerate frame (u, v and n = u x v must be orthonormal)';
+  }
+  if (!Number.isFinite(o.ku[k]) || !Number.isFinite(o.kv[k])) return 'non-finite curvature';
+  const bound = MAX_EXTENT_SCALE * Math.max(h.delta, h.diagonal);
+  if (!(o.a[k] > 0 && o.a[k] <= bound && o.b[k] > 0 && o.b[k] <= bound)) {
+    return 'rectangle half-extent outside (0, 256 max(delta, diagonal)]';
+  }
+  return null;
 }
 
 // --- packed encoding (wasm/src/dp_codec.cpp; docs/FORMAT.md "Packed record") ---
@@ -161,6 +204,8 @@ function parseHeader(view, base) {
     throw new DPFormatError(`dp_count ${h.dpCount} cannot fit in ${h.chunkCount} chunks of at most ${DP_MAX_CHUNK}`, base + 8);
   }
   if (h.dpCount > h.sampleCount) throw new DPFormatError(`dp_count ${h.dpCount} exceeds sample_count ${h.sampleCount}`, base + 8);
+  const problem = headerValueProblem(h);
+  if (problem) throw new DPFormatError(problem, base + 24);
   h.s = Math.sqrt(2 * h.eps - h.eps * h.eps);
   h.diagonal = Math.hypot(h.bboxMax[0] - h.bboxMin[0], h.bboxMax[1] - h.bboxMin[1], h.bboxMax[2] - h.bboxMin[2]);
   return h;
@@ -416,6 +461,7 @@ export class DPDecoder {
       return x;
     };
     for (let k = 0; k < o.count; k++) {
+      const start = p;
       if (p + DP_RECORD_BYTES > end) throw new DPFormatError(`chunk ends inside DP record ${k}`, base + p);
       for (let c = 0; c < 3; c++) {
         o.diffuse[3 * k + c] = view.getUint8(p + c);
@@ -443,6 +489,7 @@ export class DPDecoder {
       } else {
         throw new DPFormatError(`size tag ${tag} (must be 0 or 1)`, base + p + 62);
       }
+      this._checkValues(o, k, base + start);
     }
     return p;
   }
@@ -452,6 +499,7 @@ export class DPDecoder {
     const sized = h.sizedRecords;
     const ext = [0, 1, 2].map((i) => h.bboxMax[i] - h.bboxMin[i]);
     for (let k = 0; k < o.count; k++) {
+      const start = p;
       if (p + DP_PACKED_BYTES + (sized ? 1 : 0) > end) throw new DPFormatError(`chunk ends inside DP record ${k}`, base + p);
       for (let c = 0; c < 3; c++) {
         o.position[3 * k + c] = h.bboxMin[c] + (view.getUint16(p + 2 * c, true) / 65535) * ext[c];
@@ -483,8 +531,14 @@ export class DPDecoder {
         o.b[k] = decodeExtent(hb, h.delta);
         o.sized[k] = 1;
       }
+      this._checkValues(o, k, base + start);
     }
     return p;
+  }
+
+  _checkValues(o, k, offset) {
+    const problem = dpValueProblem(o, k, this.header);
+    if (problem) throw new DPFormatError(`chunk ${o.index}, DP ${k}: ${problem}`, offset);
   }
 
   /** Declares the end of the input; throws if the file is truncated. */
