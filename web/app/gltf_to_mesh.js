@@ -8,6 +8,7 @@
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
 import { DRACOLoader } from 'three/addons/loaders/DRACOLoader.js';
+import { gltfBytesProblem } from './gltf_check.js';
 
 export const DRACO_DECODER_PATH = '/node_modules/three/examples/jsm/libs/draco/';
 // draco3d's decoder (the npm package): its Emscripten module runs in browsers and workers
@@ -120,6 +121,8 @@ export async function loadGLTF(bytes, name, siblings = new Map()) {
   const loader = new GLTFLoader(manager);
   loader.setDRACOLoader(dracoLoader());
   try {
+    const problem = gltfBytesProblem(bytes);
+    if (problem) throw new Error(problem);
     const gltf = await loader.parseAsync(bufferOf(bytes), '');
     return flattenObject(gltf.scene ?? gltf.scenes?.[0]);
   } catch (e) {

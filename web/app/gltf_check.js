@@ -1,0 +1,89 @@
+// Checks a glTF asset's buffers, views and accessors before three's GLTFLoader sees it.
+// The loader trusts them: a bad componentType, a count past its view or a non-string uri
+// throw inside callbacks it does not chain, so its promise never settles (the app would
+// wait forever), and an accessor without a view allocates count × size zeros whatever
+// the file's size. Found by bench/fuzz_gltf.js (issue 13).
+
+const COMPONENT_BYTES = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
+const TYPE_SIZE = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
+// Zeros an accessor without a view may ask for, per byte of the file.
+const ZEROS_PER_FILE_BYTE = 64;
+
+const count = (x) => Number.isSafeInteger(x) && x >= 0;
+const index = (x, list) => Number.isInteger(x) && x >= 0 && x < (list?.length ?? 0);
+
+/** Why three's loader must not be given these .gltf or .glb bytes, or null. */
+export function gltfBytesProblem(bytes) {
+  try {
+    const { json, binLength } = gltfJson(bytes);
+    return gltfProblem(json, bytes.length, binLength);
+  } catch (e) {
+    return e.message;
+  }
+}
+
+/** The JSON of a .gltf or .glb, with the GLB's binary chunk length; throws where it has none. */
+export function gltfJson(bytes) {
+  const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  if (bytes.length >= 20 && dv.getUint32(0, true) === 0x46546c67) {
+    const jsonLength = dv.getUint32(12, true);
+    if (dv.getUint32(16, true) !== 0x4e4f534a || 20 + jsonLength > bytes.length) throw new Error('GLB without a JSON chunk');
+    const binAt = 20 + jsonLength;
+    const binLength = binAt + 8 <= bytes.length ? Math.min(dv.getUint32(binAt, true), bytes.length - binAt - 8) : 0;
+    return { json: JSON.parse(new TextDecoder().decode(bytes.subarray(20, binAt))), binLength };
+  }
+  return { json: JSON.parse(new TextDecoder().decode(bytes)), binLength: 0 };
+}
+
+/** Why three's loader must not be given this asset, or null. */
+export function gltfProblem(json, fileBytes, binLength = 0) {
+  if (!json || typeof json !== 'object') return 'the JSON is not an object';
+  const { buffers = [], bufferViews = [], accessors = [], meshes = [] } = json;
+  if (![buffers, bufferViews, accessors, meshes].every(Array.isArray)) return 'buffers, bufferViews, accessors and meshes must be arrays';
+  for (const [i, b] of buffers.entries()) {
+    if (!count(b?.byteLength)) return `buffer ${i} has no byteLength`;
+    if (b.uri !== undefined && typeof b.uri !== 'string') return `buffer ${i}'s uri is not a string`;
+    if (b.uri === undefined && b.byteLength > binLength) return `buffer ${i} is longer than the GLB's binary chunk`;
+  }
+  for (const [i, v] of bufferViews.entries()) {
+    const offset = v?.byteOffset ?? 0;
+    if (!index(v?.buffer, buffers) || !count(offset) || !count(v.byteLength) || offset + v.byteLength > buffers[v.buffer].byteLength) {
+      return `bufferView ${i} lies outside its buffer`;
+    }
+    if (v.byteStride !== undefined && !(Number.isInteger(v.byteStride) && v.byteStride >= 4 && v.byteStride <= 252)) {
+      return `bufferView ${i} has a bad byteStride`;
+    }
+  }
+  for (const [i, a] of accessors.entries()) {
+    const component = COMPONENT_BYTES[a?.componentType], size = TYPE_SIZE[a?.type];
+    if (!component || !size || !count(a.count) || a.count === 0) return `accessor ${i} has a bad componentType, type or count`;
+    const element = component * size, offset = a.byteOffset ?? 0;
+    if (a.bufferView === undefined) {
+      if (a.count * element > ZEROS_PER_FILE_BYTE * fileBytes) return `accessor ${i} asks for more data than the file could describe`;
+    } else {
+      const view = bufferViews[a.bufferView];
+      if (!index(a.bufferView, bufferViews) || !count(offset)) return `accessor ${i} names no bufferView`;
+      const stride = view.byteStride ?? element;
+      if (offset + (a.count - 1) * stride + element > view.byteLength) return `accessor ${i} runs past its bufferView`;
+    }
+    const sparse = a.sparse;
+    if (sparse !== undefined) {
+      const within = (part, bytes) => index(part?.bufferView, bufferViews) && count(part.byteOffset ?? 0) &&
+        (part.byteOffset ?? 0) + sparse.count * bytes <= bufferViews[part.bufferView].byteLength;
+      const indexBytes = COMPONENT_BYTES[sparse.indices?.componentType];
+      if (!count(sparse.count) || sparse.count > a.count || !indexBytes || !within(sparse.indices, indexBytes) ||
+          !within(sparse.values, element)) {
+        return `accessor ${i}'s sparse part lies outside its bufferViews`;
+      }
+    }
+  }
+  for (const [m, mesh] of meshes.entries()) {
+    for (const p of Array.isArray(mesh?.primitives) ? mesh.primitives : []) {
+      const used = [...Object.values(p?.attributes ?? {}), ...(p?.indices === undefined ? [] : [p.indices])];
+      if (!p?.extensions?.KHR_draco_mesh_compression && !used.every((x) => index(x, accessors))) {
+        return `mesh ${m} names an accessor that does not exist`;
+      }
+    }
+  }
+  return null;
+}
