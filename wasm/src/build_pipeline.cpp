@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "dp_file.h"
 #include "fit_extents.h"
 #include "input_error.h"
 #include "mesh_curvature.h"
@@ -85,9 +86,13 @@ void bounding_box(const std::vector<Vec3>& points, Vec3& lo, Vec3& hi) {
   }
 }
 
-double resolve_delta(const BuildOptions& o, const Vec3& lo, const Vec3& hi) {
-  if (o.delta > 0.0) return o.delta;
+// A delta beyond kDpMaxExtentScale diagonals makes a file that readers refuse.
+double resolve_delta(const BuildOptions& o, const Vec3& lo, const Vec3& hi, const std::string& name) {
   const double diagonal = (hi - lo).norm();
+  if (o.delta > kDpMaxExtentScale * diagonal)
+    throw InputError(name + ": delta " + std::to_string(o.delta) + " is more than 256 bounding-box diagonals (" +
+                     std::to_string(diagonal) + ")");
+  if (o.delta > 0.0) return o.delta;
   return o.delta_fraction * (diagonal > 0.0 ? diagonal : 1.0);
 }
 
@@ -107,7 +112,7 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
   std::vector<Vec3> points(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) points[i] = samples[i].x;
   bounding_box(points, r.bbox_min, r.bbox_max);
-  r.delta = resolve_delta(o, r.bbox_min, r.bbox_max);
+  r.delta = resolve_delta(o, r.bbox_min, r.bbox_max, name);
   r.dps.resize(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) {
     DifferentialPoint& d = r.dps[i];
@@ -158,7 +163,7 @@ void build_mesh(std::string_view bytes, const std::string& name, const BuildOpti
     points[vh.idx()] = {p[0], p[1], p[2]};
   }
   bounding_box(points, r.bbox_min, r.bbox_max);
-  r.delta = resolve_delta(o, r.bbox_min, r.bbox_max);
+  r.delta = resolve_delta(o, r.bbox_min, r.bbox_max, name);
   const bool colours = mesh.has_vertex_colors();
   r.dps.resize(mesh.n_vertices());
   for (auto vh : mesh.vertices()) {

@@ -1,8 +1,11 @@
 #include "dp_file.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cfloat>
 #include <cstring>
 #include <numeric>
 
@@ -51,8 +54,9 @@ class ByteReader {
   uint32_t crc_of(size_t from, size_t to, uint32_t seed = 0) const {
     return crc32(reinterpret_cast<const uint8_t*>(b_.data()) + from, to - from, seed);
   }
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(name_ + ": " + what + " (at byte " + std::to_string(pos_) + ")");
+  [[noreturn]] void fail(const std::string& what) const { fail_at(pos_, what); }
+  [[noreturn]] void fail_at(size_t at, const std::string& what) const {
+    throw InputError(name_ + ": " + what + " (at byte " + std::to_string(at) + ")");
   }
   void need(size_t n, const char* what) const {
     if (left() < n) fail(std::string("truncated ") + what);
@@ -218,6 +222,7 @@ DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   if (!(h.eps > 0 && h.eps <= 1) || !(h.delta > 0)) r.fail("eps or delta out of range");
   if (!(h.bbox_min.array() <= h.bbox_max.array()).all()) r.fail("inverted bounding box");
   if (h.source == SourceKind::Parametric && h.grid < 2) r.fail("parametric file with grid < 2");
+  if (const char* problem = dp_header_value_problem(h)) r.fail_at(24, problem);
   if (h.dp_count > h.sample_count) r.fail("more DPs than samples");
   // Every DP needs at least a record byte, every chunk its header: bound counts by size.
   const size_t record_bytes = h.encoding == DpEncoding::Raw ? kRawRecordBytes : kPackedRecordBytes;
@@ -291,7 +296,38 @@ std::vector<uint32_t> read_sources(ByteReader& r, uint32_t first, uint32_t count
   return src;
 }
 
+// Within the range of the format's f32 numbers (NaN is not).
+bool f32_finite(double x) { return std::abs(x) <= double(FLT_MAX); }
+
+bool unit(const Vec3& a) { return a.allFinite() && std::abs(a.norm() - 1.0) <= kDpFrameTolerance; }
+
 }  // namespace
+
+const char* dp_header_value_problem(const DpFileHeader& h) {
+  const double diagonal = (h.bbox_max - h.bbox_min).cast<double>().norm();
+  if (!(diagonal > 0)) return "the bounding box has no extent (its maximum equals its minimum)";
+  if (!f32_finite(diagonal)) return "the bounding box's diagonal overflows a 32-bit float";
+  if (!(h.delta <= kDpMaxExtentScale * diagonal)) return "delta is more than 256 bounding-box diagonals";
+  return nullptr;
+}
+
+const char* dp_value_problem(const DifferentialPoint& d, const DpFileHeader& h) {
+  const Vec3 lo = h.bbox_min.cast<double>(), hi = h.bbox_max.cast<double>();
+  const double diagonal = (hi - lo).norm();
+  // packed positions are lo + q/65535 · (hi − lo) in double: inside up to rounding
+  const double slack = 1e-6 * diagonal;
+  if (!d.x.allFinite() || ((d.x - lo).array() < -slack).any() || ((hi - d.x).array() < -slack).any())
+    return "position outside the bounding box";
+  const PrincipalFrame& f = d.frame;
+  if (!unit(f.u) || !unit(f.v) || !unit(f.n) || !(std::abs(f.u.dot(f.v)) <= kDpFrameTolerance) ||
+      !(f.n.dot(f.u.cross(f.v)) >= 1.0 - kDpFrameTolerance))
+    return "degenerate frame (u, v and n = u x v must be orthonormal)";
+  if (!f32_finite(f.ku) || !f32_finite(f.kv)) return "non-finite curvature";
+  const double bound = kDpMaxExtentScale * std::max(double(h.delta), diagonal);
+  if (!(d.a > 0 && d.a <= bound && d.b > 0 && d.b <= bound))
+    return "rectangle half-extent outside (0, 256 max(delta, diagonal)]";
+  return nullptr;
+}
 
 std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding) {
   const int grid = build.kind == SourceKind::Parametric ? build.grid : 0;
@@ -414,7 +450,10 @@ DpFile read_dp_file(std::string_view bytes, const std::string& name) {
     if (!f.dps.empty() && material == previous_material && sources.front() <= last_source)
       r.fail("source indices out of order");
     for (uint32_t k = 0; k < count; ++k) {
+      const size_t at = r.pos();
       DifferentialPoint d = h.encoding == DpEncoding::Raw ? read_raw_record(r, h) : read_packed_record(r, h);
+      if (const char* problem = dp_value_problem(d, h))
+        r.fail_at(at, "chunk " + std::to_string(c) + ", DP " + std::to_string(k) + ": " + problem);
       d.src = source_from_linear(sources[k], h.source, h.grid);
       if (h.encoding == DpEncoding::Packed) d.material = h.materials[material];
       f.dps.push_back(d);

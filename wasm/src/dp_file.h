@@ -47,6 +47,23 @@ inline bool sized_records(const DpFileHeader& h) {
 constexpr size_t kDpChunkHeaderBytes = 20;
 constexpr uint32_t kDpMaxChunk = 4096;
 
+// Bounds on decoded values (docs/FORMAT.md, "Validation"): a reader checks them besides
+// the raw fields, since finite fields can still decode to Infinity or to nothing drawable.
+// delta is at most this many bounding-box diagonals, and a half-extent at most this many
+// times the larger of delta and the diagonal (the largest packed size is 245 deltas).
+constexpr double kDpMaxExtentScale = 256.0;
+// How far a unit vector's length, a dot product of two frame axes, and n · (u × v) may
+// stray from 1, 0 and 1 (written frames are orthonormal to about 1e-7).
+constexpr double kDpFrameTolerance = 1e-3;
+
+// Why the header's values describe no drawable box (a zero or overflowing diagonal, delta
+// beyond kDpMaxExtentScale diagonals), or nullptr.
+const char* dp_header_value_problem(const DpFileHeader& h);
+
+// Why a decoded DP breaks the header's bounds (non-finite or outside the box, a frame
+// that is not orthonormal, a half-extent not in (0, bound]), or nullptr.
+const char* dp_value_problem(const DifferentialPoint& d, const DpFileHeader& h);
+
 std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding);
 
 // write_dp_file, with its time appended to build.timings_ms as "encode".
