@@ -35,7 +35,8 @@ bool degenerate(const MeshSoup& s, const uint32_t* t) {
 
 // Drops (in `keep`) every triangle whose vertex set an earlier kept triangle already has.
 // Equal sets share their smallest vertex, so triangles are bucketed by it (a counting
-// sort, in file order) and compared only within a bucket, a handful each.
+// sort, in file order) and each bucket sorted by its sets, the first in the file of each
+// run of equal ones kept: O(k log k) for a bucket of k, which a fan makes the whole mesh.
 size_t drop_duplicates(size_t n_points, const std::vector<uint32_t>& corners, std::vector<char>& keep) {
   auto sorted = [&](size_t t) {
     uint32_t a = corners[3 * t], b = corners[3 * t + 1], c = corners[3 * t + 2];
@@ -52,14 +53,19 @@ size_t drop_duplicates(size_t n_points, const std::vector<uint32_t>& corners, st
   for (size_t t = 0; t < keep.size(); ++t)
     if (keep[t]) bucket[fill[sorted(t)[0]]++] = uint32_t(t);
   size_t dropped = 0;
-  for (size_t v = 0; v < n_points; ++v)
-    for (uint32_t j = start[v]; j < start[v + 1]; ++j)
-      for (uint32_t i = start[v]; i < j; ++i)
-        if (keep[bucket[i]] && sorted(bucket[i]) == sorted(bucket[j])) {
-          keep[bucket[j]] = 0;
-          ++dropped;
-          break;
-        }
+  for (size_t v = 0; v < n_points; ++v) {
+    const auto first = bucket.begin() + start[v], last = bucket.begin() + start[v + 1];
+    if (last - first < 2) continue;
+    std::sort(first, last, [&](uint32_t a, uint32_t b) {
+      const auto sa = sorted(a), sb = sorted(b);
+      return sa != sb ? sa < sb : a < b;
+    });
+    for (auto it = first + 1; it != last; ++it)
+      if (sorted(*it) == sorted(*(it - 1))) {
+        keep[*it] = 0;
+        ++dropped;
+      }
+  }
   return dropped;
 }
 

@@ -33,13 +33,17 @@ inline bool is_finite(double x, double y, double z) {
   return std::isfinite(x) && std::isfinite(y) && std::isfinite(z);
 }
 
+// A colour channel in [0, 1]; NaN (a file may say `nan`) becomes 0, since the mesh
+// stores channels as bytes and converting NaN to an integer is undefined.
+inline float unit_channel(float x) { return x > 0.f ? std::min(x, 1.f) : 0.f; }
+
 // Text formats write colours either as 0..1 or as 0..255 without saying which.
 inline void scale_colors_to_unit(std::vector<OpenMesh::Vec3f>& colors) {
   float top = 0.f;
   for (const auto& c : colors) top = std::max(top, c.max());
   const float s = top > 1.f ? 1.f / 255.f : 1.f;
   for (auto& c : colors)
-    for (int i = 0; i < 3; ++i) c[i] = std::clamp(c[i] * s, 0.f, 1.f);
+    for (int i = 0; i < 3; ++i) c[i] = unit_channel(c[i] * s);
 }
 
 // Each takes the whole file and its name (for messages); each throws InputError.

@@ -175,11 +175,13 @@ class Body {
   // A list's length, checked against what is left so that a corrupt one cannot run away.
   size_t list_length(const Property& p, const Element& e, size_t item) {
     const double n = value(p.count_type, e, item);
-    if (!(n >= 0) || n != double((long long)n))
-      throw InputError(where(e, item) + ": list length is not a non-negative integer");
     const size_t least = format_ == Format::ascii ? 2 : size_of(p.type);
     const size_t left = format_ == Format::ascii ? text_.remaining() : size_t(end_ - p_);
-    if (n > double(left / least + 1)) truncated(e, item);
+    // range first: casting an ASCII length such as 1e300 to an integer is undefined
+    if (!(n >= 0) || n > double(left / least + 1) || n != std::floor(n)) {
+      if (n > double(left / least + 1)) truncated(e, item);
+      throw InputError(where(e, item) + ": list length is not a non-negative integer");
+    }
     return size_t(n);
   }
 
@@ -312,7 +314,7 @@ MeshSoup read_ply_soup(std::string_view bytes, const std::string& name) {
     }
   }
   for (auto& c : soup.colors)
-    for (int i = 0; i < 3; ++i) c[i] = std::clamp(c[i], 0.f, 1.f);
+    for (int i = 0; i < 3; ++i) c[i] = unit_channel(c[i]);
   return soup;
 }
 
