@@ -9,6 +9,8 @@ echo "== decoders and readers under AddressSanitizer + UBSan"
 cmake -S wasm -B build/native-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDP_SANITIZE=ON >/dev/null
 cmake --build build/native-asan --target dpcore_tests
 build/native-asan/dpcore_tests --gtest_brief=1 --gtest_filter='DpFile*:DpCodec*:MeshReader*:PatchReader*'
+echo "== mesh and patch readers and the app's glTF path fuzzed, 2,000 inputs each (bench/fuzz_readers.sh)"
+bash bench/fuzz_readers.sh 2000
 echo "== node tests (WebAssembly core, CLI, server)"
 node --test --test-concurrency=1 tests/
 echo "== screenshot tests (Playwright on SwiftShader; baselines in tests/screenshots/__snapshots__)"
