@@ -4,6 +4,7 @@
 // written to stdout framed as u32 length + bytes, for `reader_fuzz ply --stdin` (the
 // core's PLY reader under ASan + UBSan); the counts go to stderr:
 //   node bench/fuzz_gltf.js <iterations> <seed.gltf|seed.glb>... | build/native-asan/reader_fuzz ply --stdin
+// (FUZZ_FROM=i in the environment starts at input i.)
 // Mutations: the byte edits of wasm/tools/reader_fuzz.cpp, and edits of the JSON (a number
 // replaced by an extreme one, a key dropped, an array emptied), the GLB rebuilt around it.
 // A crash is an error other than loadGLTF's own refusal, or a rejection it never settles;
@@ -138,7 +139,8 @@ function frame(bytes) {
 
 let refused = 0, converted = 0, hangs = 0, slowest = 0, peakRss = 0;
 const started = performance.now();
-for (let i = 0; i < Number(iterations); i++) {
+const from = Number(process.env.FUZZ_FROM ?? 0); // FUZZ_FROM=i: start at input i (to rerun a report)
+for (let i = from; i < from + Number(iterations); i++) {
   current = i;
   const input = mutate(i);
   const t0 = performance.now();

@@ -56,6 +56,8 @@ const BAD = [
   ['a view past its buffer', (j) => { j.bufferViews[1].byteLength = 1e9; }, /bufferView 1 lies outside its buffer/],
   ['1e9 zeros asked by an accessor without a view', (j) => { delete j.accessors[0].bufferView; j.accessors[0].count = 1e9; },
     /accessor 0 asks for more data than the file could describe/],
+  ['a data URI shorter than its buffer', (j) => { j.buffers[0].uri = j.buffers[0].uri.slice(0, -12); }, /buffer 0's data URI holds less than its byteLength/],
+  ['a data URI that is not base64', (j) => { j.buffers[0].uri = j.buffers[0].uri.replace(/A/, '\u00e9'); }, /buffer 0's data URI holds less/],
   ['a primitive naming no accessor', (j) => { j.meshes[0].primitives[0].indices = 7; }, /mesh 0 names an accessor that does not exist/],
 ];
 

@@ -9,6 +9,15 @@ const TYPE_SIZE = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4
 // Zeros an accessor without a view may ask for, per byte of the file.
 const ZEROS_PER_FILE_BYTE = 64;
 
+// The bytes a base64 data URI holds (-1 where it is not valid base64); Infinity for other
+// URIs, which the loader fetches and checks itself.
+function base64Length(uri) {
+  if (!/^data:[^,]*;base64,/.test(uri)) return Infinity;
+  const data = uri.slice(uri.indexOf(',') + 1);
+  if (!/^[A-Za-z0-9+/]*={0,2}$/.test(data) || data.length % 4 === 1) return -1;
+  return Math.floor((data.length * 3) / 4) - (data.endsWith('==') ? 2 : data.endsWith('=') ? 1 : 0);
+}
+
 const count = (x) => Number.isSafeInteger(x) && x >= 0;
 const index = (x, list) => Number.isInteger(x) && x >= 0 && x < (list?.length ?? 0);
 
@@ -44,6 +53,7 @@ export function gltfProblem(json, fileBytes, binLength = 0) {
     if (!count(b?.byteLength)) return `buffer ${i} has no byteLength`;
     if (b.uri !== undefined && typeof b.uri !== 'string') return `buffer ${i}'s uri is not a string`;
     if (b.uri === undefined && b.byteLength > binLength) return `buffer ${i} is longer than the GLB's binary chunk`;
+    if (typeof b.uri === 'string' && base64Length(b.uri) < b.byteLength) return `buffer ${i}'s data URI holds less than its byteLength`;
   }
   for (const [i, v] of bufferViews.entries()) {
     const offset = v?.byteOffset ?? 0;
