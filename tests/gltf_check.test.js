@@ -50,7 +50,7 @@ test('a valid triangle and the Draco fixture pass the check', async () => {
 
 const BAD = [
   ['componentType 2147483648', (j) => { j.accessors[0].componentType = 2147483648; }, /accessor 0 has a bad componentType/],
-  ['a uri that is a number', (j) => { j.buffers[0].uri = 1; }, /buffer 0's uri is not a string/],
+  ['a uri that is a number', (j) => { j.buffers[0].uri = 1; }, /buffer 0's uri is neither a data URI nor a file name/],
   ['a count past the view', (j) => { j.accessors[0].count = 4294967295; }, /accessor 0 runs past its bufferView/],
   ['a count of NaN', (j) => { j.accessors[1].count = null; }, /accessor 1 has a bad componentType, type or count/],
   ['a view past its buffer', (j) => { j.bufferViews[1].byteLength = 1e9; }, /bufferView 1 lies outside its buffer/],
@@ -58,6 +58,7 @@ const BAD = [
     /accessor 0 asks for more data than the file could describe/],
   ['a data URI shorter than its buffer', (j) => { j.buffers[0].uri = j.buffers[0].uri.slice(0, -12); }, /buffer 0's data URI holds less than its byteLength/],
   ['a data URI that is not base64', (j) => { j.buffers[0].uri = j.buffers[0].uri.replace(/A/, '\u00e9'); }, /buffer 0's data URI holds less/],
+  ['a corrupted data: scheme', (j) => { j.buffers[0].uri = j.buffers[0].uri.replace('data:', 'da\u00e9a:'); }, /buffer 0's uri is neither/],
   ['a primitive naming no accessor', (j) => { j.meshes[0].primitives[0].indices = 7; }, /mesh 0 names an accessor that does not exist/],
 ];
 

@@ -18,6 +18,11 @@ function base64Length(uri) {
   return Math.floor((data.length * 3) / 4) - (data.endsWith('==') ? 2 : data.endsWith('=') ? 1 : 0);
 }
 
+// A dropped file's resources are data URIs or sibling files; any other scheme (a corrupted
+// 'data:' included) would be fetched from elsewhere, and three's loader can leave such a
+// request pending for every later load of the same URL.
+const localUri = (uri) => typeof uri === 'string' && (uri.startsWith('data:') || !/^[^/]*:/.test(uri));
+
 const count = (x) => Number.isSafeInteger(x) && x >= 0;
 const index = (x, list) => Number.isInteger(x) && x >= 0 && x < (list?.length ?? 0);
 
@@ -49,9 +54,13 @@ export function gltfProblem(json, fileBytes, binLength = 0) {
   if (!json || typeof json !== 'object') return 'the JSON is not an object';
   const { buffers = [], bufferViews = [], accessors = [], meshes = [] } = json;
   if (![buffers, bufferViews, accessors, meshes].every(Array.isArray)) return 'buffers, bufferViews, accessors and meshes must be arrays';
+  for (const [what, list] of [['buffer', buffers], ['image', Array.isArray(json.images) ? json.images : []]]) {
+    for (const [i, x] of list.entries()) {
+      if (x?.uri !== undefined && !localUri(x.uri)) return `${what} ${i}'s uri is neither a data URI nor a file name`;
+    }
+  }
   for (const [i, b] of buffers.entries()) {
     if (!count(b?.byteLength)) return `buffer ${i} has no byteLength`;
-    if (b.uri !== undefined && typeof b.uri !== 'string') return `buffer ${i}'s uri is not a string`;
     if (b.uri === undefined && b.byteLength > binLength) return `buffer ${i} is longer than the GLB's binary chunk`;
     if (typeof b.uri === 'string' && base64Length(b.uri) < b.byteLength) return `buffer ${i}'s data URI holds less than its byteLength`;
   }
