@@ -15,6 +15,13 @@ import { readFileSync, writeSync } from 'node:fs';
 globalThis.ProgressEvent ??= class extends Event {
   constructor(type, init = {}) { super(type); Object.assign(this, init); }
 };
+// A page resolves a relative uri against its own address; node's Request throws on it, and
+// three's FileLoader then leaves the URL pending for every later load of it. Resolve as a
+// page on a loopback port nothing listens on would (the fetch is refused at once).
+const NodeRequest = globalThis.Request;
+globalThis.Request = class extends NodeRequest {
+  constructor(input, init) { super(typeof input === 'string' ? new URL(input, 'http://127.0.0.1:9/') : input, init); }
+};
 const { loadGLTF, toBinaryPLY } = await import('../web/app/gltf_to_mesh.js');
 
 const HANG_MS = 5000;
