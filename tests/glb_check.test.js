@@ -16,7 +16,7 @@ async function triangle() {
 test('a whole GLB passes; cut or damaged ones say what is wrong', async () => {
   const glb = await triangle();
   assert.ok(isGLB(glb) && !isGLB(Buffer.from('{"asset":{}}')));
-  assert.equal(checkGLB(glb).asset.version, '2.0');
+  assert.equal(checkGLB(glb).json.asset.version, '2.0');
   const n = (x) => x.toLocaleString('en-US');
   const withLength = (b, length) => { const c = Buffer.from(b); c.writeUInt32LE(length, 8); return c; };
   const jsonLength = glb.readUInt32LE(12);

@@ -19,6 +19,7 @@ import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
 import { initLayout } from './app/layout.js';
 import { upFromFile, upFromShape } from './app/up_axis.js';
 import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
+import { undrawableReason } from './render/drawable_range.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,
 } from './app/ui.js';
@@ -113,6 +114,8 @@ async function loadDP(reader, meta) {
     result = await streamDP(reader, {
       isCancelled: cancelled,
       onHeader: (header) => {
+        const undrawable = undrawableReason(header);
+        if (undrawable) throw new Error(`cannot be shown: ${undrawable}`);
         // from here on the new scene replaces the old one
         hook.streaming = true;
         hook.bytes = 0;
@@ -212,7 +215,9 @@ async function loadDP(reader, meta) {
   updateButtons();
   updateBuildable();
   const h = result.header;
-  showMessage(meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`);
+  const done = meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  // what the link got wrong stays in view after the scene it opened has loaded
+  showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote);
   renderStats();
   return true;
 }
@@ -515,17 +520,17 @@ if (!viewer.ok) {
   } catch (e) {
     showMessage(e.message, true);
   }
-  const linkWarning = hashState.ignored.length ? `ignored malformed link parameters: ${hashState.ignored.join(', ')}` : '';
-  if (linkWarning) showMessage(linkWarning, true);
+  const linkNote = hashState.ignored.length ? `ignored malformed link parameters: ${hashState.ignored.join(', ')}` : '';
+  if (linkNote) showMessage(linkNote, true);
   panel.refresh();
   updateBuildable();
   const id = sceneIdFrom(location.search);
   showViewportMessage('loading the scene…');
   if (id === '') {
     showViewportMessage('this link names no valid scene (?scene=<id>)', true);
-    showMessage(['bad ?scene= parameter', linkWarning].filter(Boolean).join('; '), true);
+    showMessage(['bad ?scene= parameter', linkNote].filter(Boolean).join('; '), true);
   } else if (id) {
-    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id });
+    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id, linkNote });
   } else {
     const src = DEFAULT_SCENE.source;
     // the scene's source model, read by the core when the reference view is first shown
@@ -534,7 +539,7 @@ if (!viewer.ok) {
       return r.arrayBuffer();
     }).then((b) => core.reference(new Uint8Array(b), src.name)).then((r) => r.reference);
     streamURL(DEFAULT_SCENE.url, {
-      name: DEFAULT_SCENE.name, viewState: vs,
+      name: DEFAULT_SCENE.name, viewState: vs, linkNote,
       source: { name: src.name, url: src.url, coreName: src.name },
       reference,
     });

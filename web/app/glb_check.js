@@ -13,7 +13,8 @@ export function isGLB(bytes) {
   return bytes.length >= 4 && new DataView(bytes.buffer, bytes.byteOffset, 4).getUint32(0, true) === MAGIC;
 }
 
-/** Throws an Error saying what is wrong with a GLB's container; returns its JSON. */
+/** Throws an Error saying what is wrong with a GLB's container; returns { json, bin } (the
+ *  binary chunk's bytes, or null). */
 export function checkGLB(bytes) {
   bytes = new Uint8Array(bytes.buffer ?? bytes, bytes.byteOffset ?? 0, bytes.byteLength);
   const v = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
@@ -44,5 +45,5 @@ export function checkGLB(bytes) {
   if (need > (bin ? bin.length : 0)) {
     throw new Error(`the GLB is truncated: its binary chunk holds ${fmt(bin ? bin.length : 0)} bytes, its buffer needs ${fmt(need)}`);
   }
-  return json;
+  return { json, bin };
 }
