@@ -176,7 +176,7 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
 
 // `read` makes the mesh (from a file or from arrays), filling r.mesh_report.
 template <class ReadMesh>
-void build_mesh(ReadMesh&& read, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
+void build_mesh(ReadMesh&& read, const std::string& name, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
   StageClock clock(r.timings_ms);
   TriMesh mesh = read();
   orient_outward(mesh);
@@ -248,7 +248,7 @@ BuildResult build_differential_points(std::string_view bytes, const std::string&
   if (ext == "bpt" || (ext == "obj" && obj_has_freeform(bytes))) {
     build_parametric(bytes, name, ext, options, progress, r);
   } else if (ext == "obj" || ext == "ply" || ext == "off" || ext == "stl") {
-    build_mesh([&] { return read_mesh(bytes, name, &r.mesh_report); }, options, progress, r);
+    build_mesh([&] { return read_mesh(bytes, name, &r.mesh_report); }, name, options, progress, r);
   } else {
     throw InputError(name + ": unsupported format '." + ext +
                      "' (expected .bpt, .obj, .ply, .off or .stl)");
@@ -263,7 +263,7 @@ BuildResult build_differential_points(const std::vector<float>& position, const 
   check_options(options, name);
   BuildResult r;
   r.eps = options.eps;
-  build_mesh([&] { return read_mesh_arrays(position, index, name, &r.mesh_report); }, options, progress, r);
+  build_mesh([&] { return read_mesh_arrays(position, index, name, &r.mesh_report); }, name, options, progress, r);
   if (r.dps.empty()) throw InputError(name + ": the model has no points");
   return r;
 }
