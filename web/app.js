@@ -361,15 +361,22 @@ function viewState() {
   };
 }
 
+// The core's name for a snapshot's Software chunk: waits for the core to load (a snapshot
+// taken the moment a page opens would otherwise name no version), at most 10 s.
+function coreName() {
+  const loaded = core.ready.then((version) => `core ${version}`, () => 'core unavailable');
+  return Promise.race([loaded, new Promise((resolve) => setTimeout(resolve, 10000, 'core not loaded'))]);
+}
+
 // The PNG text chunks of a snapshot: what it shows and how to see it again.
-function snapshotText() {
+async function snapshotText() {
   const h = current.header;
   const scene = { name: current.name, id: current.sharedId ?? null, bytes: current.file?.length ?? null };
   if (h) Object.assign(scene, { dpCount: h.dpCount, sampleCount: h.sampleCount, source: h.source, bboxMin: h.bboxMin, bboxMax: h.bboxMax });
   const build = h ? { eps: h.eps, delta: h.delta, encoding: h.encodingName, grid: h.source === 'parametric' ? h.grid : undefined, fit: (h.flags & FLAG_SIZED_RECORDS) !== 0 || undefined } : {};
   if (current.report && panel) Object.assign(build, panel.buildValues());
   return {
-    Software: `diffpoints (${$('core-version').textContent})`,
+    Software: `diffpoints (${await coreName()})`,
     'diffpoints:scene': JSON.stringify(scene),
     'diffpoints:view': encodeHash(viewState()),
     'diffpoints:build': JSON.stringify(build),
@@ -380,7 +387,7 @@ function snapshotText() {
 async function snapshot(opts = {}) {
   const labels = viewer.stats().split ? [viewer.mode, viewer.baseline].map((m) => MODE_LABELS[m] ?? m) : [MODE_LABELS[viewer.mode] ?? viewer.mode];
   const caption = current.header ? `${current.name} · ${fmt(current.header.dpCount)} DPs${viewer.stats().split ? '' : ` · ${labels[0]}`}` : '';
-  return snapshotPNG(viewer, { ...opts, overlay: opts.overlay ? { labels, caption } : false, text: snapshotText() });
+  return snapshotPNG(viewer, { ...opts, overlay: opts.overlay ? { labels, caption } : false, text: await snapshotText() });
 }
 
 async function savePNG(opts = panel?.snapshotValues() ?? {}) {
@@ -412,7 +419,7 @@ async function share() {
     showMessage(`shared as ${uploaded.id}`);
     // the picture the link unfurls with; the link works without it
     try {
-      hook.lastShare.thumbnail = await uploadThumbnail(uploaded.id, await thumbnailPNG(viewer, snapshotText()));
+      hook.lastShare.thumbnail = await uploadThumbnail(uploaded.id, await thumbnailPNG(viewer, await snapshotText()));
     } catch (e) {
       hook.lastShare.thumbnailError = e.message;
       showMessage(`shared as ${uploaded.id}; its preview picture was not stored: ${e.message}`);
