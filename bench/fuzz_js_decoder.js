@@ -1,10 +1,11 @@
 #!/usr/bin/env node
-// Seeded mutation fuzzer for the JS .dp decoder (web/render/dp_decoder.js), the same
+// Seeded mutation fuzzer for the JS .dp decoder (format/dp_decoder.js), the same
 // mutations as wasm/tools/dp_fuzz.cpp: crashes (any error other than DPFormatError), hangs
 // (a decode over 1 s) and wrong accepts (a file that differs from its seed but decodes).
 //   node bench/fuzz_js_decoder.js <iterations> <seed.dp>...
 import { readFileSync } from 'node:fs';
-import { decodeDP, DPFormatError } from '../web/render/dp_decoder.js';
+import { decodeDP } from '../format/dp_decoder.js';
+import { DPFormatError } from '../format/dp_format_error.js';
 
 const [iterations, ...files] = process.argv.slice(2);
 if (!iterations || !files.length) {

@@ -13,7 +13,7 @@ import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
-import { encodeDP } from '../web/render/dp_encoder.js';
+import { encodeDP } from '../tests/dp_encoder.js';
 import { startMoto } from '../tests/server_moto.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');

@@ -122,7 +122,7 @@ export async function writePNG(file, width, height, rgba, text = null) {
   const png = new PNG({ width, height });
   rgba.copy(png.data);
   let bytes = PNG.sync.write(png);
-  if (text) bytes = (await import('../web/app/png_chunks.js')).addTextChunks(bytes, text);
+  if (text) bytes = (await import('../format/png_chunks.js')).addTextChunks(bytes, text);
   await writeFile(file, bytes);
 }
 

@@ -1,4 +1,4 @@
-// The diffpoints HTTP server: the app's files (web/, shaders/, public/, the WASM build and
+// The diffpoints HTTP server: the app's files (web/, format/, shaders/, public/, the WASM build and
 // the front-end libraries from node_modules) and, given a scene store, shared scenes:
 //   POST /api/scenes          upload a .dp file → { id, url, scene }
 //   GET|HEAD /scenes/<id>.dp  a stored scene
@@ -16,7 +16,7 @@ import { routeShare } from './share_routes.js';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 
-// What each folder may serve (static_files.js): web/, shaders/ and public/ are the app's own;
+// What each folder may serve (static_files.js): web/, format/, shaders/ and public/ are the app's own;
 // of the rest only what the page loads, never build-system files or package sources.
 const under = (...dirs) => (rel) => dirs.some((dir) => rel.startsWith(dir));
 const only = (...files) => (rel) => files.includes(rel);
@@ -31,6 +31,7 @@ export const APP_MOUNTS = [
   // The .drc decoder: DRACO3D_FILES of web/app/gltf_to_mesh.js.
   ['/node_modules/draco3d/', path.join(root, 'node_modules', 'draco3d'), only('draco_decoder_nodejs.js', 'draco_decoder.wasm')],
   ['/shaders/', path.join(root, 'shaders')],
+  ['/format/', path.join(root, 'format')],
   ['/public/', path.join(root, 'public')],
   ['/wasm/', path.join(root, 'build', 'wasm'), (rel) => CORE_FILE.test(rel)],
   ['/', path.join(root, 'web')],

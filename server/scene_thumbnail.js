@@ -4,10 +4,10 @@
 //                                    scene), 400/413/415 (refused), 404 (no such scene)
 //   GET|HEAD /scenes/<id>.png        the thumbnail, or 404
 // The PNG is checked whole before it is stored: its chunks and their CRCs
-// (web/app/png_chunks.js), IHDR's fields, and its image data inflated to exactly the bytes
+// (format/png_chunks.js), IHDR's fields, and its image data inflated to exactly the bytes
 // its size and pixel format need — so nothing but a readable image is ever served.
 import { inflateSync } from 'node:zlib';
-import { PNGFormatError, imageHeader, readChunks } from '../web/app/png_chunks.js';
+import { PNGFormatError, imageHeader, readChunks } from '../format/png_chunks.js';
 import { sendJson, sendText } from './respond.js';
 import { refuse } from './scene_upload.js';
 import { UploadRefusal, uploadBody } from './upload_body.js';

@@ -2,7 +2,8 @@
 // the browser uses, while it streams to the store, so an invalid or oversized file is
 // refused without ever becoming a scene, and what an upload holds in memory is bounded
 // by the upload budget (server/upload_body.js).
-import { DPDecoder, DPFormatError } from '../web/render/dp_decoder.js';
+import { DPDecoder } from '../format/dp_decoder.js';
+import { DPFormatError } from '../format/dp_format_error.js';
 import { closeLingering } from './lingering_close.js';
 import { sendJson } from './respond.js';
 import { StoreFullError } from './scene_store.js';

@@ -5,7 +5,7 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { DPDecoder } from '../web/render/dp_decoder.js';
+import { DPDecoder } from '../format/dp_decoder.js';
 import { THUMBNAIL_HEIGHT, THUMBNAIL_WIDTH } from './scene_thumbnail.js';
 
 const INDEX = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', 'web', 'index.html');

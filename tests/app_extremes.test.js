@@ -5,7 +5,7 @@
 // drawn from the default view.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { encodeDP } from '../web/render/dp_encoder.js';
+import { encodeDP } from './dp_encoder.js';
 import { sphereDPs } from '../web/render/analytic.js';
 import { usableCamera, MAX_CAMERA_COORDINATE } from '../web/app/url_state.js';
 import { undrawableReason } from '../web/render/drawable_range.js';

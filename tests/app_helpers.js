@@ -13,7 +13,7 @@ import { createAppServer } from '../server/app_server.js';
 import { openSceneStore } from '../server/scene_store.js';
 import { CHROMIUM_ARGS, chromiumPath } from '../cli/render.js';
 import { callCore } from '../cli/core_node.js';
-import { decodeDP } from '../web/render/dp_decoder.js';
+import { decodeDP } from '../format/dp_decoder.js';
 import { DEFAULT_BUILD, coreOptions } from '../web/app/build_options.js';
 
 export { DEFAULT_BUILD, coreOptions };
@@ -140,7 +140,7 @@ export async function buildDP(file, options = coreOptions(DEFAULT_BUILD), name =
   return Buffer.from(r.file);
 }
 
-/** The header of a .dp file (web/render/dp_decoder.js). */
+/** The header of a .dp file (format/dp_decoder.js). */
 export function dpHeader(bytes) {
   return decodeDP(new Uint8Array(bytes)).header;
 }

@@ -5,7 +5,7 @@
 // (per DP) still shade, and the material override still replaces them.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { encodeDP } from '../web/render/dp_encoder.js';
+import { encodeDP } from './dp_encoder.js';
 import { sphereDPs } from '../web/render/analytic.js';
 import { encodeHash } from '../web/app/url_state.js';
 import {

@@ -5,7 +5,7 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { PNG } from 'pngjs';
-import { readTextChunks } from '../web/app/png_chunks.js';
+import { readTextChunks } from '../format/png_chunks.js';
 import { decodeHash } from '../web/app/url_state.js';
 import { startServer, launchBrowser, openPage, waitLoaded, foreground, meanAbsDiff, saveShot } from './app_helpers.js';
 

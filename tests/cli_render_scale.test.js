@@ -6,7 +6,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { PNG } from 'pngjs';
-import { readTextChunks } from '../web/app/png_chunks.js';
+import { readTextChunks } from '../format/png_chunks.js';
 import { run, root, tempDir } from './cli_helpers.js';
 
 const scene = path.join(root, 'public', 'scenes', 'teapot.dp');

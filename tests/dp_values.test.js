@@ -6,8 +6,9 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { loadCore } from '../cli/core_node.js';
-import { decodeDP, DPFormatError } from '../web/render/dp_decoder.js';
-import { encodeDP, resealDP } from '../web/render/dp_encoder.js';
+import { decodeDP } from '../format/dp_decoder.js';
+import { DPFormatError } from '../format/dp_format_error.js';
+import { encodeDP, resealDP } from './dp_encoder.js';
 import { root } from './cli_helpers.js';
 
 const core = await loadCore();

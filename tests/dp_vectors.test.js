@@ -1,12 +1,12 @@
 // Cross-language test vectors (tests/vectors, made by make_vectors.sh): the C++ decoder
-// (WebAssembly) and the JS decoder (web/render/dp_decoder.js) must both reproduce the
+// (WebAssembly) and the JS decoder (format/dp_decoder.js) must both reproduce the
 // committed expectation for every DP of every file.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { loadCore } from '../cli/core_node.js';
-import { decodeDP } from '../web/render/dp_decoder.js';
+import { decodeDP } from '../format/dp_decoder.js';
 import { root } from './cli_helpers.js';
 
 const dir = path.join(root, 'tests', 'vectors');

@@ -1,10 +1,10 @@
-// web/app/png_chunks.js: tEXt chunks added after IHDR keep the file a valid PNG (pngjs
+// format/png_chunks.js: tEXt chunks added after IHDR keep the file a valid PNG (pngjs
 // decodes the same pixels) and read back as written, non-ASCII text as \u escapes; the
 // chunk reader names what is wrong with a damaged file.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { PNG } from 'pngjs';
-import { addTextChunks, readChunks, readTextChunks } from '../web/app/png_chunks.js';
+import { addTextChunks, readChunks, readTextChunks } from '../format/png_chunks.js';
 
 const img = new PNG({ width: 7, height: 5 });
 for (let i = 0; i < img.data.length; i++) img.data[i] = (i * 37) & 255;

@@ -6,7 +6,7 @@ import { spawn } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { readFileSync, rmSync } from 'node:fs';
 import path from 'node:path';
-import { encodeDP } from '../web/render/dp_encoder.js';
+import { encodeDP } from './dp_encoder.js';
 import { createAppServer } from '../server/app_server.js';
 import { LocalSceneStore } from '../server/local_scene_store.js';
 import { cli, run, tempDir, models } from './cli_helpers.js';

@@ -24,6 +24,7 @@ test('MIME types, application/wasm included', async () => {
     ['/app.css', 'text/css; charset=utf-8'],
     ['/shaders/dp.frag', 'text/plain; charset=utf-8'],
     ['/shaders/dp_fetch.glsl', 'text/plain; charset=utf-8'],
+    ['/format/dp_decoder.js', 'text/javascript; charset=utf-8'],
     ['/wasm/dpcore_web.wasm', 'application/wasm'],
     ['/node_modules/three/build/three.module.js', 'text/javascript; charset=utf-8'],
   ];

@@ -13,8 +13,8 @@ import { PNG } from 'pngjs';
 import { createAppServer } from '../server/app_server.js';
 import { openSceneStore } from '../server/scene_store.js';
 import { MAX_THUMBNAIL_BYTES } from '../server/scene_thumbnail.js';
-import { crc32 } from '../web/render/dp_decoder.js';
-import { readChunks } from '../web/app/png_chunks.js';
+import { crc32 } from '../format/crc32.js';
+import { readChunks } from '../format/png_chunks.js';
 import { dpHeader, root } from './app_helpers.js';
 import { startMoto } from './server_moto.js';
 

@@ -18,7 +18,7 @@ import { snapshotPNG, thumbnailPNG } from './app/snapshot.js';
 import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
 import { initLayout } from './app/layout.js';
 import { upFromFile, upFromShape } from './app/up_axis.js';
-import { FLAG_SIZED_RECORDS } from './render/dp_decoder.js';
+import { FLAG_SIZED_RECORDS } from '../format/dp_constants.js';
 import { undrawableReason } from './render/drawable_range.js';
 import {
   $, fmt, fmtBytes, showMessage, showViewportMessage, setBusy, clearBusy, cancelBusy, download, errorLog,

@@ -1,11 +1,13 @@
-// The .dp decoder (web/render/dp_decoder.js): round trips, incremental feeding, the packed
+// The .dp decoder (format/dp_decoder.js): round trips, incremental feeding, the packed
 // encoding against the core's own decode, and refusal of corrupt or truncated files.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { DPDecoder, DPFormatError, decodeDP, concatChunks } from '../../web/render/dp_decoder.js';
-import { encodeDP, resealDP } from '../../web/render/dp_encoder.js';
+import { DPDecoder, decodeDP } from '../../format/dp_decoder.js';
+import { DPFormatError } from '../../format/dp_format_error.js';
+import { concatChunks } from '../../format/dp_records.js';
+import { encodeDP, resealDP } from '../dp_encoder.js';
 import { sphereDPs, torusDPs } from '../../web/render/analytic.js';
 import { run, models, tempDir } from '../cli_helpers.js';
 

@@ -6,7 +6,7 @@ import {
   NM_RES, NM_LAYERS, buildNormalMapData, sampleNormalMap, normalModel, exactNormalLocal,
   layerOf, layerRho, rangeY, texelS, texelT,
 } from '../../web/render/normal_maps.js';
-import { rectangleFromCurvature } from '../../web/render/dp_decoder.js';
+import { rectangleFromCurvature } from '../../format/dp_rectangle.js';
 
 const unit = (v) => { const l = Math.hypot(...v); return v.map((x) => x / l); };
 const angleDeg = (a, b) => {

@@ -3,7 +3,7 @@
 // header and every completed chunk on as they come, so that the viewer can draw while the
 // rest is still arriving. Between pieces it yields to the event loop: frames, input and
 // progress bars keep going.
-import { DPDecoder } from '../render/dp_decoder.js';
+import { DPDecoder } from '../../format/dp_decoder.js';
 
 export const MEMORY_SLICE = 1 << 16;
 // A network read can hand over megabytes at once (a fast or local server): it is decoded

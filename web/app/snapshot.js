@@ -3,7 +3,7 @@
 // lower (Viewer.renderImage); with or without the overlay (each pane's mode, a caption);
 // with the scene, the view and the build parameters as PNG text chunks (png_chunks.js).
 // Also the 1200×630 thumbnail a shared link unfurls with.
-import { addTextChunks } from './png_chunks.js';
+import { addTextChunks } from '../../format/png_chunks.js';
 
 export const SNAPSHOT_SCALES = [1, 2, 4];
 export const MAX_SNAPSHOT_PX = 8192;

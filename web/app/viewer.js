@@ -9,7 +9,7 @@
 // the same samples once the whole scene is there, the reference mesh from the source.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { concatChunks } from '../render/dp_decoder.js';
+import { concatChunks } from '../../format/dp_records.js';
 import { DPMesh } from '../render/dp_mesh.js';
 import { createDPDrawable, loadDPShaders } from '../render/dp_material.js';
 import { createNormalMapTexture } from '../render/normal_maps.js';

@@ -1,7 +1,7 @@
 // Analytic test scenes: DPs of a sphere and a torus with exact frames and curvatures
 // (SPEC §1; sign convention k = <d²S/ds², n>, so an outward sphere has ku = kv = -1/R),
 // and finely tessellated reference meshes of the same surfaces with exact normals.
-import { rectangleFromCurvature } from './dp_decoder.js';
+import { rectangleFromCurvature } from '../../format/dp_rectangle.js';
 
 export const DEFAULT_DIFFUSE = [204, 140, 90];
 export const DEFAULT_SPECULAR = [160, 160, 160];

@@ -9,7 +9,7 @@
 //                  classic expanded mesh, kept to measure the others against
 import * as THREE from 'three';
 import { layerOf } from './normal_maps.js';
-import { rhoOf } from './dp_decoder.js';
+import { rhoOf } from '../../format/dp_rectangle.js';
 
 export const DP_TEX_SHIFT = 12;
 export const DP_TEX_WIDTH = 1 << DP_TEX_SHIFT;

@@ -9,7 +9,8 @@
 //   name, for the format), background ([r,g,b] 0..255), doubleSided, splat options,
 //   lights (see rigFor), shininess, ambient.
 import * as THREE from 'three';
-import { DPDecoder, concatChunks } from './dp_decoder.js';
+import { DPDecoder } from '../../format/dp_decoder.js';
+import { concatChunks } from '../../format/dp_records.js';
 import { analyticScene } from './analytic.js';
 import { makeCamera, parseView } from './view.js';
 import { defaultLights, lightColors, MAX_LIGHTS } from './lights.js';

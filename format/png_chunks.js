@@ -2,7 +2,7 @@
 // and add or read tEXt chunks — how a snapshot carries the scene, the view and the build
 // parameters, and how the server checks a thumbnail is a PNG before storing it. No
 // decompression here (server/scene_thumbnail.js inflates the image data). Browser and node.
-import { crc32 } from '../render/dp_decoder.js';
+import { crc32 } from './crc32.js';
 
 export const PNG_SIGNATURE = [137, 80, 78, 71, 13, 10, 26, 10];
 

@@ -1,7 +1,8 @@
 // A small writer of `.dp` version 1 raw files (docs/FORMAT.md), used by the tests; the
 // real files come from the C++ core (`diffpoints build`). Source indices are written as
 // LEB128 steps.
-import { DP_HEADER_BYTES, DP_CHUNK_HEADER_BYTES, DP_MAX_CHUNK, crc32 } from './dp_decoder.js';
+import { crc32 } from '../format/crc32.js';
+import { DP_CHUNK_HEADER_BYTES, DP_HEADER_BYTES, DP_MAX_CHUNK } from '../format/dp_constants.js';
 
 function varintBytes(x) {
   let n = 1;

@@ -1,0 +1,47 @@
+// Packed records (encoding 1, docs/FORMAT.md "Packed record", SPEC §6): a quantised
+// position and frame, a log-scale curvature and rho, the chunk's material, and on meshes
+// and fitted files a size byte (two where the rectangle is stored).
+import { DP_PACKED_BYTES } from './dp_constants.js';
+import { decodeAngleAbout, decodeCurvature, decodeExtent, decodeOctahedral, unorm8 } from './dp_quantisation.js';
+import { rectangleFromCurvature } from './dp_rectangle.js';
+import { recordCoding } from './record_coding.js';
+
+function readPackedRecord(r, o, k, h, material) {
+  const view = r.view, p = r.p;
+  const sized = h.sizedRecords;
+  if (p + DP_PACKED_BYTES + (sized ? 1 : 0) > r.end) throw r.error(`chunk ends inside DP record ${k}`);
+  const mat = h.materials[material];
+  for (let c = 0; c < 3; c++) {
+    o.position[3 * k + c] = h.bboxMin[c] + (view.getUint16(p + 2 * c, true) / 65535) * (h.bboxMax[c] - h.bboxMin[c]);
+    o.diffuse[3 * k + c] = mat.diffuse[c];
+    o.specular[3 * k + c] = mat.specular[c];
+  }
+  const u = decodeOctahedral(view.getUint16(p + 6, true));
+  const v = decodeAngleAbout(u, view.getUint16(p + 8, true));
+  o.u.set(u, 3 * k);
+  o.v.set(v, 3 * k);
+  o.n.set([u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]], 3 * k);
+  const ku = decodeCurvature(view.getUint16(p + 10, true), h.diagonal);
+  o.ku[k] = ku;
+  o.kv[k] = unorm8(view.getUint8(p + 12)) * ku;
+  r.p += DP_PACKED_BYTES;
+  const w = sized ? view.getUint8(r.p++) : 0;
+  if (w === 0) {
+    [o.a[k], o.b[k]] = rectangleFromCurvature(o.ku[k], o.kv[k], h.eps, h.delta);
+    return;
+  }
+  if (r.p >= r.end) throw r.error(`chunk ends inside DP record ${k}`);
+  const hb = view.getUint8(r.p);
+  if (hb === 0) throw r.error('enlarged DP with a zero height byte');
+  r.p++;
+  o.a[k] = decodeExtent(w, h.delta);
+  o.b[k] = decodeExtent(hb, h.delta);
+  o.sized[k] = 1;
+}
+
+export const packedCoding = recordCoding({
+  name: 'packed',
+  usesMaterials: true,
+  recordBytes: (h) => (h.sizedRecords ? [DP_PACKED_BYTES + 1, DP_PACKED_BYTES + 2] : [DP_PACKED_BYTES, DP_PACKED_BYTES]),
+  readRecord: readPackedRecord,
+});
