@@ -4,7 +4,9 @@ import { SOURCE_BITMASK, SOURCE_STEPS } from './dp_constants.js';
 
 /** [least, most] bytes the source indices of a chunk of `count` DPs can take. */
 export function sourceBytesBounds(count, firstSrc, sampleCount) {
-  const least = 1 + (count > 1 ? 1 + Math.ceil(count / 8) : 0);
+  // steps: the coding byte and count − 1 varints of 1 … 5 bytes; bitmask: the coding byte,
+  // a span varint of 1 … 5 bytes and ceil(span / 8) bytes, span ≥ count, or ≤ what is left.
+  const least = count > 1 ? 1 + Math.min(count - 1, 1 + Math.ceil(count / 8)) : 1;
   const most = 1 + 5 + Math.max((count - 1) * 5, Math.ceil((sampleCount - firstSrc) / 8));
   return [least, most];
 }

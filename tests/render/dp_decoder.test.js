@@ -45,6 +45,16 @@ test('raw round trip: every field survives encode → decode', () => {
   assert.ok(Math.abs(out.a[0] - Math.min(header.delta, s / Math.abs(out.ku[0]))) < 1e-6);
 });
 
+test('chunks of every size from 1 DP decode: a 2-DP chunk takes the least payload its coding allows', () => {
+  const { dps, meta } = torusDPs({ nu: 2, nv: 3 }); // 6 DPs
+  const whole = Array.from(Float32Array.from(dps.position));
+  for (const chunkSize of [1, 2, 3, 4, 6]) {
+    const { header, dps: out } = decodeDP(encodeDP(dps, { ...meta, chunkSize }));
+    assert.equal(header.chunkCount, Math.ceil(6 / chunkSize));
+    assert.deepEqual(Array.from(out.position), whole, `chunks of ${chunkSize}`);
+  }
+});
+
 test('incremental: any split of the bytes gives the same chunks, each as soon as it completes', () => {
   const { bytes } = sampleFile();
   const whole = decodeDP(bytes).dps;
