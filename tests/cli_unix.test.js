@@ -5,7 +5,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
 import { once } from 'node:events';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
+import { PNG } from 'pngjs';
 import path from 'node:path';
 import { run, cli, models, tempDir } from './cli_helpers.js';
 import { createCoreInstance, coreModulePath } from '../cli/core_node.js';
@@ -87,6 +88,36 @@ test('every error is one line naming the command, never a stack or the glue', ()
     assert.match(lines[0], new RegExp(`^diffpoints ${args[0]}: `));
     assert.ok(r.stderr.length < 400, r.stderr.slice(0, 400));
   }
+});
+
+test('every command says --json in its usage', () => {
+  for (const c of COMMANDS) assert.match(run([c, '--help']).stdout, /\[--json\]/, c);
+});
+
+test('compare takes --json: one JSON object with the numbers the plain line prints', () => {
+  // a 16×8 square of grey on black, and the same with one pixel missing
+  const image = (hole) => {
+    const png = new PNG({ width: 16, height: 8 });
+    for (let p = 0; p < 16 * 8; p++) {
+      const x = p % 16, y = Math.floor(p / 16);
+      const on = x >= 4 && x < 12 && y >= 2 && y < 6 && !(hole && x === 7 && y === 3);
+      png.data.set(on ? [128, 128, 128, 255] : [0, 0, 0, 255], 4 * p);
+    }
+    return PNG.sync.write(png);
+  };
+  const a = path.join(dir, 'holed.png'), b = path.join(dir, 'whole.png');
+  writeFileSync(a, image(true));
+  writeFileSync(b, image(false));
+  const plain = run(['compare', a, b]), json = run(['compare', a, b, '--json']);
+  assert.equal(json.code, 0, json.stderr);
+  const lines = json.stdout.trim().split('\n');
+  assert.equal(lines.length, 1);
+  const r = JSON.parse(lines[0]);
+  assert.equal(r.image, a);
+  assert.equal(r.reference, b);
+  assert.equal(r.holes, 1);
+  assert.equal(r.unionPixels, 32);
+  assert.match(plain.stdout, new RegExp(`^PSNR ${r.psnr.toFixed(2)} dB, SSIM ${r.ssim.toFixed(4)}, holes 1 `));
 });
 
 test('inspect and serve take --json', async () => {
