@@ -38,25 +38,26 @@ export function chunkHeader(view, base, { h, coding, index, dpsBefore, totalByte
 }
 
 /**
- * Within one material, source indices increase through the file (docs/FORMAT.md "Chunk"):
- * `lastSrc` maps each material to the last source index of its chunks so far.
+ * The source-order rule (docs/FORMAT.md "Chunk"): a chunk's first source index is greater
+ * than the previous chunk's last where both chunks have the same material; a chunk of
+ * another material starts afresh. `previous` is { material, lastSrc } or null.
  */
-function checkSourceOrder(lastSrc, chunk, base) {
-  if (chunk.firstSrc <= (lastSrc.get(chunk.material) ?? -1)) {
+function checkSourceOrder(previous, chunk, base) {
+  if (previous && previous.material === chunk.material && chunk.firstSrc <= previous.lastSrc) {
     throw new DPFormatError(`source index ${chunk.firstSrc} does not increase`, base + 12);
   }
 }
 
 /**
  * Decodes a whole chunk (bytes: its header and payload, at file offset base) whose header
- * `chunk` was read by chunkHeader. `first` is the file index of its first DP, `lastSrc`
- * each material's last source index so far (a Map).
+ * `chunk` was read by chunkHeader. `first` is the file index of its first DP, `previous`
+ * the previous chunk's { material, lastSrc } (null for the first).
  */
-export function decodeChunk(bytes, base, chunk, { h, coding, index, first, lastSrc }) {
+export function decodeChunk(bytes, base, chunk, { h, coding, index, first, previous }) {
   const end = DP_CHUNK_HEADER_BYTES + chunk.payload; // exclusive
   const sum = crc32(bytes, DP_CHUNK_HEADER_BYTES, end, crc32(bytes, 0, 16));
   if (sum !== chunk.crc) throw new DPFormatError(`chunk ${index} checksum mismatch (corrupted file)`, base + 16);
-  checkSourceOrder(lastSrc, chunk, base);
+  checkSourceOrder(previous, chunk, base);
   if (chunk.firstSrc >= h.sampleCount) {
     throw new DPFormatError(`source index ${chunk.firstSrc} >= sample_count ${h.sampleCount}`, base + 12);
   }

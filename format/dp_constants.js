@@ -3,9 +3,9 @@
 export const DP_MAGIC = 'DPTS';
 export const DP_HEADER_BYTES = 64; // fixed part; then 6 bytes a material, then a CRC-32
 export const DP_MATERIAL_BYTES = 6; // diffuse r g b, specular r g b
-// At most this many materials: bounds what a reader buffers before the header's checksum
-// can be checked.
-export const DP_MAX_MATERIALS = 1 << 20;
+// At most this many materials (kDpMaxMaterials): bounds what a reader buffers before the
+// header's checksum can be checked.
+export const DP_MAX_MATERIALS = 1 << 24;
 export const DP_CHUNK_HEADER_BYTES = 20; // 16 bytes of fields + CRC-32 of them and the payload
 export const DP_MAX_CHUNK = 4096;
 export const ENCODING_RAW = 0;

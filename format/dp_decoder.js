@@ -27,7 +27,7 @@ export class DPDecoder {
     this._coding = null;
     this._chunksDone = 0;
     this._dpsDone = 0;
-    this._lastSrc = new Map(); // material → last source index
+    this._previous = null; // the last chunk's { material, lastSrc }: the source-order rule
     this._failed = null;
     this._ended = false;
   }
@@ -102,14 +102,14 @@ export class DPDecoder {
     const base = q.consumed;
     const context = {
       h, coding: this._coding, index: this._chunksDone, first: this._dpsDone, dpsBefore: this._dpsDone,
-      totalBytes: this.totalBytes, lastSrc: this._lastSrc,
+      totalBytes: this.totalBytes, previous: this._previous,
     };
     const chunk = chunkHeader(q.view(DP_CHUNK_HEADER_BYTES), base, context);
     const bytes = DP_CHUNK_HEADER_BYTES + chunk.payload;
     if (q.available < bytes) return null;
     const out = decodeChunk(q.bytes(bytes), base, chunk, context);
     q.take(bytes);
-    this._lastSrc.set(chunk.material, out.src[out.count - 1]);
+    this._previous = { material: chunk.material, lastSrc: out.src[out.count - 1] };
     this._chunksDone++;
     this._dpsDone += chunk.count;
     if (this.done && this._dpsDone !== h.dpCount) {

@@ -75,12 +75,21 @@ export function readMaterials(view, at, count) {
   return materials;
 }
 
+/** material_count from the first 64 bytes, refused above DP_MAX_MATERIALS. */
+export function materialCountOf(view, base) {
+  const materials = view.getUint32(56, true);
+  if (materials > DP_MAX_MATERIALS) {
+    throw new DPFormatError(`material_count ${materials} is more than a file may hold (${DP_MAX_MATERIALS})`, base + 56);
+  }
+  return materials;
+}
+
 /** Version 1: 64 bytes, the material table, a CRC-32. */
 export const headerV1 = {
   /** header_bytes from the first 64 bytes, checked against material_count. */
   headerBytes(view, base) {
-    const materials = view.getUint32(56, true), headerBytes = view.getUint32(60, true);
-    if (materials > DP_MAX_MATERIALS || headerBytes !== DP_HEADER_BYTES + DP_MATERIAL_BYTES * materials + 4) {
+    const materials = materialCountOf(view, base), headerBytes = view.getUint32(60, true);
+    if (headerBytes !== DP_HEADER_BYTES + DP_MATERIAL_BYTES * materials + 4) {
       throw new DPFormatError(`header_bytes ${headerBytes} disagrees with material_count ${materials}`, base + 60);
     }
     return headerBytes;

@@ -1,12 +1,13 @@
 // Cross-language test vectors (tests/vectors, made by make_vectors.sh): the C++ decoder
 // (WebAssembly) and the JS decoder (format/dp_decoder.js) must both reproduce the
-// committed expectation for every DP of every file.
+// committed expectation for every DP of every file, and both refuse every file of
+// tests/vectors/refused.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readdirSync, readFileSync } from 'node:fs';
 import path from 'node:path';
 import { loadCore } from '../cli/core_node.js';
-import { decodeDP } from '../format/dp_decoder.js';
+import { DPDecoder, decodeDP } from '../format/dp_decoder.js';
 import { root } from './cli_helpers.js';
 
 const dir = path.join(root, 'tests', 'vectors');
@@ -65,3 +66,37 @@ for (const file of vectors) {
     });
   });
 }
+
+test('teapot_grid3_material_return.dp holds what it pins: a material that comes back with lower sources, a 2-DP chunk', () => {
+  const dec = new DPDecoder();
+  const chunks = dec.feed(readFileSync(path.join(dir, 'teapot_grid3_material_return.dp')));
+  dec.end();
+  assert.deepEqual(chunks.map((c) => c.material), [0, 1, 0]);
+  assert.ok(chunks[2].src[0] < chunks[0].src[chunks[0].count - 1]);
+  assert.equal(chunks[2].count, 2);
+});
+
+// Each refused vector, and what each decoder must say about it (make_order_vectors.js).
+const REFUSED = {
+  // two consecutive chunks of one material, the second's sources lower
+  'teapot_grid3_source_order.dp': { cpp: /source indices out of order/, js: /source index 0 does not increase/ },
+  // 2^24 + 1 materials: refused from the first 64 bytes
+  'material_count_cap.dp': {
+    cpp: /material_count 16777217 is more than a file may hold \(16777216\) \(at byte 56\)/,
+    js: /material_count 16777217 is more than a file may hold \(16777216\) \(at byte 56\)/,
+  },
+};
+
+test('every refused vector is refused by both decoders, for its reason', () => {
+  const refusedDir = path.join(dir, 'refused');
+  assert.deepEqual(readdirSync(refusedDir).sort(), Object.keys(REFUSED).sort());
+  for (const [file, want] of Object.entries(REFUSED)) {
+    const bytes = readFileSync(path.join(refusedDir, file));
+    const r = core.inspect(bytes, file, true);
+    assert.equal(r.ok, false, `${file}: the C++ decoder accepted it`);
+    assert.match(r.error, want.cpp, file);
+    assert.throws(() => decodeDP(bytes), want.js, file);
+    // streaming, the file's length unknown: the same refusal
+    assert.throws(() => new DPDecoder().feed(bytes), want.js, file);
+  }
+});

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the cross-language test vectors: small .dp files and the C++ decoder's view of
-# each (inspect --points: the header line, then one JSON object per DP).
+# each (inspect --points: the header line, then one JSON object per DP); refused/ holds files
+# both decoders must refuse (tests/dp_vectors.test.js says why each).
 set -euo pipefail
 cd "$(dirname "$0")"
 models=../fixtures/models
@@ -10,4 +11,5 @@ node $cli build $models/teapot.bpt --grid 3 --raw -o teapot_grid3_raw.dp >/dev/n
 node $cli build $models/teapot.bpt --grid 4 --fit -o teapot_grid4_fit_packed.dp >/dev/null
 node $cli build $models/suzanne.obj -o suzanne_packed.dp >/dev/null
 node $cli build $models/suzanne.obj --no-simplify --raw -o suzanne_raw.dp >/dev/null
+node make_order_vectors.js
 for f in *.dp; do node $cli inspect "$f" --points > "${f%.dp}.jsonl"; done

@@ -190,6 +190,15 @@ DifferentialPoint read_raw_record(ByteReader& r, const DpFileHeader& h) {
   return d;
 }
 
+}  // namespace
+
+std::string dp_material_count_problem(uint32_t materials) {
+  return "material_count " + std::to_string(materials) + " is more than a file may hold (" +
+         std::to_string(kDpMaxMaterials) + ")";
+}
+
+namespace {
+
 DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   DpFileHeader h;
   r.need(kDpHeaderBytes, "header");
@@ -218,6 +227,7 @@ DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   h.eps = r.f32();
   h.delta = r.f32();
   const uint32_t materials = r.u32();
+  if (materials > kDpMaxMaterials) r.fail_at(56, dp_material_count_problem(materials));
   const uint32_t header_bytes = r.u32();
   if (!(h.eps > 0 && h.eps <= 1) || !(h.delta > 0)) r.fail("eps or delta out of range");
   if (!(h.bbox_min.array() <= h.bbox_max.array()).all()) r.fail("inverted bounding box");
@@ -347,6 +357,9 @@ std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding
       material_of[i] = uint32_t(it - materials.begin());
       if (it == materials.end()) materials.push_back(build.dps[i].material);
     }
+    if (materials.size() > kDpMaxMaterials)
+      throw InputError(std::to_string(materials.size()) + " distinct colours: a .dp file holds at most " +
+                       std::to_string(kDpMaxMaterials) + " materials");
   }
   std::vector<uint32_t> order(build.dps.size());
   std::iota(order.begin(), order.end(), 0u);

@@ -36,6 +36,12 @@ struct DpFile {
 };
 
 constexpr size_t kDpHeaderBytes = 64;
+// At most this many materials (docs/FORMAT.md "Header"; DP_MAX_MATERIALS in format/): a
+// streaming reader learns the header's length from its first 64 bytes and must buffer it
+// all before its checksum can be checked, so the length is bounded (about 100 MB).
+constexpr uint32_t kDpMaxMaterials = 1u << 24;
+// The refusal of a material count above kDpMaxMaterials, as both decoders word it.
+std::string dp_material_count_problem(uint32_t materials);
 // Header flag: parametric packed records carry the size byte(s) as mesh records always do
 // (written when fit_extents shrank rectangles below their eps/delta size).
 constexpr uint16_t kDpFlagSizedRecords = 1;

@@ -225,6 +225,7 @@ DpHierarchyFile read_dp_hierarchy_file(std::string_view bytes, const std::string
   h.eps = get<float>(bytes, 48);
   h.delta = get<float>(bytes, 52);
   const uint32_t materials = get<uint32_t>(bytes, 56), header_bytes = get<uint32_t>(bytes, 60);
+  if (materials > kDpMaxMaterials) fail(name, dp_material_count_problem(materials), 56);
   // The level and node counts sit after the materials; bound them by the header's size first.
   const uint64_t levels_at = kDpHeaderBytes + 6ull * materials;
   if (materials > bytes.size() / 6 || levels_at + 4 > header_bytes || header_bytes > bytes.size())

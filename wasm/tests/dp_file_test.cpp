@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 
 #include "input_error.h"
@@ -119,6 +120,25 @@ TEST(DpFile, CorruptedBytesAreAllRefused) {
     }
   }
   EXPECT_EQ(accepted, 0u);
+}
+
+// At most kDpMaxMaterials: refused from material_count itself, before the header's size
+// (2^24 + 1 materials would take 100 MB) is compared with the file's.
+TEST(DpFile, AMaterialCountAboveTheCapIsRefused) {
+  std::vector<uint8_t> bytes = dp::write_dp_file(small_parametric_build(), dp::DpEncoding::Packed);
+  const uint32_t materials = dp::kDpMaxMaterials + 1, header_bytes = uint32_t(dp::kDpHeaderBytes + 6 * materials + 4);
+  std::memcpy(&bytes[56], &materials, 4);
+  std::memcpy(&bytes[60], &header_bytes, 4);
+  const std::string_view file(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  for (auto read : {+[](std::string_view f) { dp::read_dp_header(f, "m.dp"); }, +[](std::string_view f) { dp::read_dp_file(f, "m.dp"); }}) {
+    try {
+      read(file);
+      FAIL();
+    } catch (const dp::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("material_count 16777217 is more than a file may hold (16777216) (at byte 56)"),
+                std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(DpFile, BadMagicNamesTheFile) {
