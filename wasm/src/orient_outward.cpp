@@ -22,6 +22,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+
 #include "mesh_curvature.h"
 
 namespace dp {
@@ -53,22 +55,22 @@ void orient_outward(TriMesh& mesh) {
   };
 
   // Patches: faces reachable through manifold edges.
-  std::vector<int> patch(mesh.n_faces(), -1);
+  OpenMesh::FProp<int> patch(-1, mesh);
   std::vector<int> patch_size;
   std::vector<FH> stack;
   for (FH f : mesh.faces()) {
-    if (patch[f.idx()] >= 0) continue;
+    if (patch[f] >= 0) continue;
     const int id = int(patch_size.size());
     patch_size.push_back(0);
-    patch[f.idx()] = id;
+    patch[f] = id;
     stack.push_back(f);
     while (!stack.empty()) {
       const FH g = stack.back();
       stack.pop_back();
       ++patch_size[id];
       for (FH n : mesh.ff_range(g))
-        if (patch[n.idx()] < 0) {
-          patch[n.idx()] = id;
+        if (patch[n] < 0) {
+          patch[n] = id;
           stack.push_back(n);
         }
     }
@@ -85,7 +87,7 @@ void orient_outward(TriMesh& mesh) {
   for (auto h : mesh.halfedges()) {
     if (mesh.is_boundary(h) || !mesh.is_boundary(mesh.opposite_halfedge_handle(h))) continue;
     const int a = weld_id(mesh.from_vertex_handle(h)), b = weld_id(mesh.to_vertex_handle(h));
-    if (a != b) border.push_back({std::min(a, b), std::max(a, b), a < b, patch[mesh.face_handle(h).idx()]});
+    if (a != b) border.push_back({std::min(a, b), std::max(a, b), a < b, patch[mesh.face_handle(h)]});
   }
   std::sort(border.begin(), border.end());
   std::vector<bool> open(np, false);
@@ -138,7 +140,7 @@ void orient_outward(TriMesh& mesh) {
     if (open[p]) closed[group[p]] = false;
   for (FH f : mesh.faces()) {
     const auto v = corners(f);
-    const int g = group[patch[f.idx()]];
+    const int g = group[patch[f]];
     const double a = (point(v[1]) - point(v[0])).cross(point(v[2]) - point(v[0])).norm();
     centroid[g] += a * (point(v[0]) + point(v[1]) + point(v[2])) / 3.0;
     area[g] += a;
@@ -147,7 +149,7 @@ void orient_outward(TriMesh& mesh) {
     if (area[g] > 0.0) centroid[g] /= area[g];
   for (FH f : mesh.faces()) {
     const auto v = corners(f);
-    const int p = patch[f.idx()], g = group[p];
+    const int p = patch[f], g = group[p];
     Eigen::Matrix3d m;
     m << point(v[0]) - centroid[g], point(v[1]) - centroid[g], point(v[2]) - centroid[g];
     const double det = m.determinant();
@@ -169,7 +171,7 @@ void orient_outward(TriMesh& mesh) {
     faces.reserve(mesh.n_faces());
     for (FH f : mesh.faces()) {
       auto v = corners(f);
-      if (flip[patch[f.idx()]]) std::swap(v[1], v[2]);
+      if (flip[patch[f]]) std::swap(v[1], v[2]);
       faces.push_back(v);
     }
     for (FH f : mesh.faces()) mesh.delete_face(f, false);
@@ -186,7 +188,7 @@ void orient_outward(TriMesh& mesh) {
     const Vec3 n = c.norm() > 1e-12 * longest2 ? c.normalized() : Vec3::Zero();
     mesh.set_normal(f, TriMesh::Normal(n.x(), n.y(), n.z()));
   }
-  std::vector<bool> has_normal(mesh.n_vertices(), false);
+  OpenMesh::VProp<bool> has_normal(false, mesh);
   for (VH vh : mesh.vertices()) {
     Vec3 sum = Vec3::Zero();
     for (auto h : mesh.voh_range(vh)) {
@@ -196,15 +198,15 @@ void orient_outward(TriMesh& mesh) {
       const Vec3 b = point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))) - point(vh);
       sum += std::atan2(a.cross(b).norm(), a.dot(b)) * Eigen::Map<const Vec3>(mesh.normal(f).data());
     }
-    has_normal[vh.idx()] = sum.norm() > 0.0;
-    const Vec3 n = has_normal[vh.idx()] ? sum.normalized() : Vec3::Zero();
+    has_normal[vh] = sum.norm() > 0.0;
+    const Vec3 n = has_normal[vh] ? sum.normalized() : Vec3::Zero();
     mesh.set_normal(vh, TriMesh::Normal(n.x(), n.y(), n.z()));
   }
   for (VH vh : mesh.vertices()) {
-    if (has_normal[vh.idx()]) continue;
+    if (has_normal[vh]) continue;
     Vec3 sum = Vec3::Zero();
     for (VH w : mesh.vv_range(vh))
-      if (has_normal[w.idx()]) sum += Eigen::Map<const Vec3>(mesh.normal(w).data());
+      if (has_normal[w]) sum += Eigen::Map<const Vec3>(mesh.normal(w).data());
     const Vec3 n = sum.norm() > 0.0 ? sum.normalized() : Vec3::UnitZ();
     mesh.set_normal(vh, TriMesh::Normal(n.x(), n.y(), n.z()));
   }

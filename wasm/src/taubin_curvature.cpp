@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <OpenMesh/Core/Utils/PropertyManager.hh>
+
 #include "mesh_curvature.h"
 
 namespace dp {
@@ -26,13 +28,13 @@ std::vector<PrincipalFrame> taubin_curvature(const TriMesh& mesh) {
   if (mesh.n_vertices() == 0) return frames;
   auto point = [&](TriMesh::VertexHandle vh) { return Eigen::Map<const Vec3>(mesh.point(vh).data()); };
 
-  std::vector<double> area(mesh.n_faces(), 0.0);
+  OpenMesh::FProp<double> area(0.0, mesh);
   for (auto fh : mesh.faces()) {
     auto h = mesh.halfedge_handle(fh);
     const Vec3 a = point(mesh.from_vertex_handle(h));
     const Vec3 b = point(mesh.to_vertex_handle(h));
     const Vec3 c = point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
-    area[fh.idx()] = 0.5 * (b - a).cross(c - a).norm();
+    area[fh] = 0.5 * (b - a).cross(c - a).norm();
   }
   Eigen::AlignedBox3d box;
   for (auto vh : mesh.vertices()) box.extend(point(vh));
@@ -59,7 +61,7 @@ std::vector<PrincipalFrame> taubin_curvature(const TriMesh& mesh) {
         if (pass == 0) {
           const auto f0 = mesh.face_handle(h);
           const auto f1 = mesh.face_handle(mesh.opposite_halfedge_handle(h));
-          w = (f0.is_valid() ? area[f0.idx()] : 0.0) + (f1.is_valid() ? area[f1.idx()] : 0.0);
+          w = (f0.is_valid() ? area[f0] : 0.0) + (f1.is_valid() ? area[f1] : 0.0);
         }
         const double k = 2.0 * n.dot(d) / d2;
         m += (w * k / (tn * tn)) * t * t.transpose();
