@@ -14,13 +14,14 @@ import { openSceneStore } from '../server/scene_store.js';
 import { CHROMIUM_ARGS, chromiumPath } from '../cli/render.js';
 import { callCore } from '../cli/core_node.js';
 import { decodeDP } from '../format/dp_decoder.js';
+import { BACKGROUND } from '../web/app/background.js';
 import { DEFAULT_BUILD, coreOptions } from '../web/app/build_options.js';
 
 export { DEFAULT_BUILD, coreOptions };
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 export const models = path.join(root, 'tests', 'fixtures', 'models');
-export const BACKGROUND = [24, 26, 31]; // web/app/viewer.js
+export { BACKGROUND };
 
 /**
  * Starts the app server on a store of its own. Returns { base, close }.

@@ -6,7 +6,7 @@ import path from 'node:path';
 import { encodeHash, decodeHash, sceneIdFrom, sceneUrl } from '../web/app/url_state.js';
 import { streamDP, memoryReader } from '../web/app/scene_stream.js';
 import { kindOf, pickMain } from '../web/app/file_open.js';
-import { BASELINES } from '../web/app/viewer.js';
+import { BASELINES } from '../web/app/mode_labels.js';
 import { MODES } from '../web/render/render_modes.js';
 import { buildDP, dpHeader, models } from './app_helpers.js';
 import { callCore } from '../cli/core_node.js';

@@ -146,7 +146,7 @@ test('on a desktop the actions stay in the header and the canvas at 1 CSS pixel'
 const camera = (page) => page.evaluate(() => {
   const v = window.diffpoints.viewer;
   const p = v.camera.position.toArray(), t = v.controls.target.toArray();
-  return { p, t, dist: Math.hypot(p[0] - t[0], p[1] - t[1], p[2] - t[2]), center: v.scene.center, fit: v._fitDistance() * v.scene.radius };
+  return { p, t, dist: Math.hypot(p[0] - t[0], p[1] - t[1], p[2] - t[2]), center: v.scene.center, fit: v.orbit.fitDistance() * v.scene.radius };
 });
 const sub = (a, b) => a.map((x, i) => x - b[i]);
 const len = (a) => Math.hypot(...a);

@@ -7,7 +7,8 @@
 // app/share.js + app/url_state.js (links), app/snapshot.js (PNGs, the share thumbnail),
 // app/up_axis.js (the first view), app/layout.js (narrow screens).
 import { CoreClient } from './core_client.js';
-import { Viewer, BASELINES, MODE_LABELS } from './app/viewer.js';
+import { Viewer } from './app/viewer.js';
+import { BASELINES, MODE_LABELS } from './app/mode_labels.js';
 import { MODES } from './render/render_modes.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
 import { readInput, ACCEPT } from './app/file_open.js';
@@ -15,7 +16,7 @@ import { createPanel } from './app/panel.js';
 import { uploadScene, uploadThumbnail, shareLink } from './app/share.js';
 import { decodeHash, encodeHash, sceneIdFrom, sceneUrl } from './app/url_state.js';
 import { snapshotPNG, thumbnailPNG } from './app/snapshot.js';
-import { DEFAULT_BUILD, coreOptions } from './app/build_options.js';
+import { DEFAULT_BUILD, buildValuesOf, coreOptions } from './app/build_options.js';
 import { initLayout } from './app/layout.js';
 import { upFromFile, upFromShape } from './app/up_axis.js';
 import { FLAG_SIZED_RECORDS } from '../format/dp_constants.js';
@@ -90,119 +91,119 @@ function updateBuildable() {
 
 /**
  * Decodes and draws a .dp from `reader` as it arrives. meta: { name, source, reference,
- * keepView, viewState } (viewState: camera, lights, … from a URL).
+ * keepView, viewState (camera, lights, … from a URL), verb, built, sharedId, linkNote,
+ * doneMessage }. Resolves whether the whole file was drawn.
  */
 async function loadDP(reader, meta) {
-  const gen = ++generation;
-  const cancelled = () => gen !== generation;
-  const name = meta.name;
-  hook.busy = true;
-  hook.firstFrame = null;
-  hook.streamDraws = 0;
-  let userCancelled = false;
-  const cancel = () => {
-    userCancelled = true;
-    generation++;
-    reader.cancel?.();
-  };
-  setBusy(`${meta.verb ?? 'loading'} ${name}`, 0, reader.total, { cancel });
-  let firstDrawn = false;
-  let myScene = null;
-  let firstView = null; // the view a scene opened with while the shape decides the up axis
+  const load = startLoad(reader, meta);
   let result;
   try {
     result = await streamDP(reader, {
-      isCancelled: cancelled,
-      onHeader: (header) => {
-        const undrawable = undrawableReason(header);
-        if (undrawable) throw new Error(`cannot be shown: ${undrawable}`);
-        // from here on the new scene replaces the old one
-        hook.streaming = true;
-        hook.bytes = 0;
-        hook.totalBytes = reader.total ?? null;
-        current.file = null;
-        current.header = header;
-        current.sharedId = meta.sharedId ?? null;
-        const vs = meta.viewState ?? {};
-        const parametric = header.source === 'parametric';
-        if (vs.material) viewer.setMaterial(vs.material);
-        const fileUp = upFromFile(meta.source?.name ?? name, header);
-        hook.upChoice = meta.keepView ? hook.upChoice : vs.up ? 'link' : fileUp ? 'file' : 'default';
-        myScene = viewer.beginScene(header, {
-          name, keepView: meta.keepView, reference: meta.reference ?? null,
-          up: vs.up ?? fileUp ?? 'y', doubleSided: vs.doubleSided ?? parametric,
-          camera: vs.camera, lights: vs.lights, shininess: vs.shininess, ambient: vs.ambient,
-        });
-        firstView = !meta.keepView && hook.upChoice === 'default' ? { camera: viewer.getCameraState(), lights: !vs.lights } : null;
-        setSceneName(name);
-        current.source = meta.source ?? null;
-        updateBuildable();
-        updateButtons();
-        showViewportMessage('');
-        panel?.refresh();
-        panel?.setScale(header.diagonal);
-        if (!meta.built) {
-          // a .dp made elsewhere: show the parameters it was built with
-          const b = { eps: Number(header.eps.toPrecision(6)), simplify: header.dpCount < header.sampleCount };
-          if (header.source === 'parametric') {
-            b.grid = header.grid;
-            b.fit = (header.flags & FLAG_SIZED_RECORDS) !== 0; // only fitted parametric files store sizes
-          }
-          panel?.setBuild(b);
-        }
-      },
+      isCancelled: load.cancelled,
+      onHeader: (header) => { openScene(header, reader, meta, load); },
       onChunks: async (chunks, p) => {
         viewer.appendChunks(chunks);
         hook.bytes = p.bytes;
-        if (!firstDrawn) {
-          firstDrawn = true;
+        if (!load.firstDrawn) {
+          load.firstDrawn = true;
           // the first frame now, before the rest arrives (reading waits for it)
           await viewer.drawNow();
         }
       },
-      onProgress: (p) => {
-        hook.bytes = p.bytes;
-        const what = `${meta.verb ?? 'loading'} ${name}: ${fmt(p.dps)}${p.dpCount ? ` / ${fmt(p.dpCount)}` : ''} DPs, ${fmtBytes(p.bytes)}${p.total ? ` / ${fmtBytes(p.total)}` : ''}`;
-        $('stage').textContent = what;
-        if (p.total) $('progress').value = p.bytes / p.total;
-        renderStats();
-      },
+      onProgress: (p) => showLoadProgress(p, meta),
     });
   } catch (e) {
-    if (e instanceof StreamCancelled || cancelled()) {
-      if (!userCancelled) {
-        // a newer load took over; what this one drew stays until that one replaces it
-        if (myScene && viewer.scene === myScene) {
-          hook.streaming = false;
-          viewer.endScene();
-        }
-        return false;
-      }
-      hook.streaming = false;
-      hook.busy = false;
-      clearBusy();
-      let shown = '';
-      if (myScene && viewer.scene === myScene) {
-        viewer.endScene(); // what arrived stays usable
-        shown = `; ${fmt(myScene.loaded)} of ${fmt(myScene.header.dpCount)} DPs shown`;
-      }
-      showMessage(`${name}: cancelled${shown}`);
-      renderStats();
-      return false;
-    }
-    hook.streaming = false;
-    hook.busy = false;
-    clearBusy();
-    const msg = `${name}: ${e.message}`;
-    showMessage(msg, true);
-    if (myScene && viewer.scene === myScene) viewer.endScene(); // the chunks that checked out stay
-    if (!viewer.scene || !viewer.scene.loaded) showViewportMessage(msg, true);
-    renderStats();
+    loadStopped(e, meta, load);
     return false;
   }
-  if (cancelled()) return false;
+  if (load.cancelled()) return false;
+  loadFinished(result, meta, load);
+  return true;
+}
+
+// A load takes over from any before it: { cancelled(), userCancelled, scene, firstView, firstDrawn }.
+function startLoad(reader, meta) {
+  const gen = ++generation;
+  const load = { cancelled: () => gen !== generation, userCancelled: false, scene: null, firstView: null, firstDrawn: false };
+  hook.busy = true;
+  hook.firstFrame = null;
+  hook.streamDraws = 0;
+  const cancel = () => {
+    load.userCancelled = true;
+    generation++;
+    reader.cancel?.();
+  };
+  setBusy(`${meta.verb ?? 'loading'} ${meta.name}`, 0, reader.total, { cancel });
+  return load;
+}
+
+// The header is in: from here on the new scene replaces the old one.
+function openScene(header, reader, meta, load) {
+  const undrawable = undrawableReason(header);
+  if (undrawable) throw new Error(`cannot be shown: ${undrawable}`);
+  hook.streaming = true;
+  hook.bytes = 0;
+  hook.totalBytes = reader.total ?? null;
+  current.file = null;
+  current.header = header;
+  current.sharedId = meta.sharedId ?? null;
+  const vs = meta.viewState ?? {};
+  if (vs.material) viewer.setMaterial(vs.material);
+  const fileUp = upFromFile(meta.source?.name ?? meta.name, header);
+  hook.upChoice = meta.keepView ? hook.upChoice : vs.up ? 'link' : fileUp ? 'file' : 'default';
+  load.scene = viewer.beginScene(header, {
+    name: meta.name, keepView: meta.keepView, reference: meta.reference ?? null,
+    up: vs.up ?? fileUp ?? 'y', doubleSided: vs.doubleSided ?? header.source === 'parametric',
+    camera: vs.camera, lights: vs.lights, shininess: vs.shininess, ambient: vs.ambient,
+  });
+  // the view the scene opened with, while the shape decides the up axis
+  load.firstView = !meta.keepView && hook.upChoice === 'default' ? { camera: viewer.getCameraState(), lights: !vs.lights } : null;
+  setSceneName(meta.name);
+  current.source = meta.source ?? null;
+  updateBuildable();
+  updateButtons();
+  showViewportMessage('');
+  panel?.refresh();
+  panel?.setScale(header.diagonal);
+  if (!meta.built) panel?.setBuild(buildValuesOf(header)); // a .dp made elsewhere: what it was built with
+}
+
+function showLoadProgress(p, meta) {
+  hook.bytes = p.bytes;
+  $('stage').textContent = `${meta.verb ?? 'loading'} ${meta.name}: ${fmt(p.dps)}${p.dpCount ? ` / ${fmt(p.dpCount)}` : ''} DPs, ${fmtBytes(p.bytes)}${p.total ? ` / ${fmtBytes(p.total)}` : ''}`;
+  if (p.total) $('progress').value = p.bytes / p.total;
+  renderStats();
+}
+
+// The stream stopped early: a newer load took over, the user cancelled, or the file is
+// bad. What arrived and checked out stays drawn.
+function loadStopped(e, meta, load) {
+  const mine = load.scene && viewer.scene === load.scene;
+  if ((e instanceof StreamCancelled || load.cancelled()) && !load.userCancelled) {
+    // a newer load took over; what this one drew stays until that one replaces it
+    if (mine) {
+      hook.streaming = false;
+      viewer.endScene();
+    }
+    return;
+  }
+  hook.streaming = false;
+  hook.busy = false;
+  clearBusy();
+  if (mine) viewer.endScene();
+  if (e instanceof StreamCancelled || load.cancelled()) {
+    showMessage(`${meta.name}: cancelled${mine ? `; ${fmt(load.scene.loaded)} of ${fmt(load.scene.header.dpCount)} DPs shown` : ''}`);
+  } else {
+    const msg = `${meta.name}: ${e.message}`;
+    showMessage(msg, true);
+    if (!viewer.scene || !viewer.scene.loaded) showViewportMessage(msg, true);
+  }
+  renderStats();
+}
+
+function loadFinished(result, meta, load) {
   viewer.endScene();
-  if (firstView) chooseUpFromShape(firstView);
+  if (load.firstView) chooseUpFromShape(load.firstView);
   hook.streaming = false;
   hook.busy = false;
   current.file = result.bytes;
@@ -215,11 +216,10 @@ async function loadDP(reader, meta) {
   updateButtons();
   updateBuildable();
   const h = result.header;
-  const done = meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  const done = meta.doneMessage ?? `${meta.name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
   // what the link got wrong stays in view after the scene it opened has loaded
   showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote);
   renderStats();
-  return true;
 }
 
 // Neither the link nor the file said which way is up: the shape decides (up_axis.js),

@@ -1,5 +1,8 @@
-// The build parameters the app starts with and what the core is given for them (also
-// used by the tests, to know what a model builds into).
+// The build parameters the app starts with, what the core is given for them (also used
+// by the tests, to know what a model builds into), and what a .dp file says it was built
+// with.
+import { FLAG_SIZED_RECORDS } from '../../format/dp_constants.js';
+
 // fit: rectangles shrunk to what they cover (fit_extents.h), on in the app for the image.
 export const DEFAULT_BUILD = { eps: 0.02, delta: 0, grid: 70, curvature: 'quadric', simplify: true, fit: true };
 
@@ -8,4 +11,14 @@ export function coreOptions(b = DEFAULT_BUILD) {
   const o = { eps: b.eps, grid: b.grid, curvature: b.curvature, simplify: !!b.simplify, fit: !!b.fit };
   if (b.delta > 0) o.delta = b.delta;
   return o;
+}
+
+/** The panel's build values a .dp file's header says it was built with (a file made elsewhere). */
+export function buildValuesOf(header) {
+  const b = { eps: Number(header.eps.toPrecision(6)), simplify: header.dpCount < header.sampleCount };
+  if (header.source === 'parametric') {
+    b.grid = header.grid;
+    b.fit = (header.flags & FLAG_SIZED_RECORDS) !== 0; // only fitted parametric files store sizes
+  }
+  return b;
 }

@@ -3,7 +3,8 @@
 // shininess, ambient; each light's type, position or direction, diffuse and specular
 // colour), a material override, and the snapshot's size and overlay.
 import GUI from 'lil-gui';
-import { BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
+import { MAX_LIGHTS } from '../render/lights.js';
+import { BASELINES, MODE_LABELS } from './mode_labels.js';
 import { MODES } from '../render/render_modes.js';
 
 const optionsOf = (modes) => Object.fromEntries(modes.map((m) => [MODE_LABELS[m] ?? m, m]));
