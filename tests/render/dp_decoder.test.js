@@ -1,11 +1,13 @@
-// The .dp decoder (web/render/dp_decoder.js): round trips, incremental feeding, the packed
+// The .dp decoder (format/dp_decoder.js): round trips, incremental feeding, the packed
 // encoding against the core's own decode, and refusal of corrupt or truncated files.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
-import { DPDecoder, DPFormatError, decodeDP, concatChunks } from '../../web/render/dp_decoder.js';
-import { encodeDP, resealDP } from '../../web/render/dp_encoder.js';
+import { DPDecoder, decodeDP } from '../../format/dp_decoder.js';
+import { DPFormatError } from '../../format/dp_format_error.js';
+import { concatChunks } from '../../format/dp_records.js';
+import { encodeDP, resealDP } from '../dp_encoder.js';
 import { sphereDPs, torusDPs } from '../../web/render/analytic.js';
 import { run, models, tempDir } from '../cli_helpers.js';
 
@@ -41,6 +43,16 @@ test('raw round trip: every field survives encode → decode', () => {
   // tag 0: sizes from eps/delta (SPEC §1)
   const s = Math.sqrt(2 * header.eps - header.eps ** 2);
   assert.ok(Math.abs(out.a[0] - Math.min(header.delta, s / Math.abs(out.ku[0]))) < 1e-6);
+});
+
+test('chunks of every size from 1 DP decode: a 2-DP chunk takes the least payload its coding allows', () => {
+  const { dps, meta } = torusDPs({ nu: 2, nv: 3 }); // 6 DPs
+  const whole = Array.from(Float32Array.from(dps.position));
+  for (const chunkSize of [1, 2, 3, 4, 6]) {
+    const { header, dps: out } = decodeDP(encodeDP(dps, { ...meta, chunkSize }));
+    assert.equal(header.chunkCount, Math.ceil(6 / chunkSize));
+    assert.deepEqual(Array.from(out.position), whole, `chunks of ${chunkSize}`);
+  }
 });
 
 test('incremental: any split of the bytes gives the same chunks, each as soon as it completes', () => {
