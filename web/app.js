@@ -363,7 +363,7 @@ function viewState() {
 
 // The core's name for a snapshot's Software chunk: waits for the core to load (a snapshot
 // taken the moment a page opens would otherwise name no version), at most 10 s.
-function coreName() {
+function coreVersionText() {
   const loaded = core.ready.then((version) => `core ${version}`, () => 'core unavailable');
   return Promise.race([loaded, new Promise((resolve) => setTimeout(resolve, 10000, 'core not loaded'))]);
 }
@@ -376,7 +376,7 @@ async function snapshotText() {
   const build = h ? { eps: h.eps, delta: h.delta, encoding: h.encodingName, grid: h.source === 'parametric' ? h.grid : undefined, fit: (h.flags & FLAG_SIZED_RECORDS) !== 0 || undefined } : {};
   if (current.report && panel) Object.assign(build, panel.buildValues());
   return {
-    Software: `diffpoints (${await coreName()})`,
+    Software: `diffpoints (${await coreVersionText()})`,
     'diffpoints:scene': JSON.stringify(scene),
     'diffpoints:view': encodeHash(viewState()),
     'diffpoints:build': JSON.stringify(build),
