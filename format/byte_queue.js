@@ -2,11 +2,12 @@
 // buffer: a reader looks at the front (view, bytes) and consumes it once it is whole.
 
 export class ByteQueue {
-  constructor() {
+  /** @param {number} [offset] the stream offset of the first byte pushed */
+  constructor(offset = 0) {
     this._buf = new Uint8Array(0);
     this._start = 0; // first unconsumed byte in _buf
     this._end = 0; // one past the last valid byte in _buf
-    this.consumed = 0; // absolute stream offset of the first unconsumed byte
+    this.consumed = offset; // absolute stream offset of the first unconsumed byte
   }
 
   get available() {

@@ -19,17 +19,23 @@ import { concatChunks } from './dp_records.js';
 import { headerReaderOf } from './dp_versions.js';
 
 export class DPDecoder {
-  /** @param {{totalBytes?: number}} [options] totalBytes, when known, allows early size checks. */
+  /**
+   * @param {{totalBytes?: number, header?: object, offset?: number}} [options] totalBytes,
+   * when known, allows early size checks. With `header`, the bytes fed are chunks only, from
+   * file offset `offset` to totalBytes: one node of a version-2 file (dp_hierarchy_decoder.js),
+   * its header h with the node's counts and its level's delta.
+   */
   constructor(options = {}) {
     this.totalBytes = options.totalBytes;
     this.header = null;
-    this._queue = new ByteQueue();
+    this._queue = new ByteQueue(options.offset ?? 0);
     this._coding = null;
     this._chunksDone = 0;
     this._dpsDone = 0;
     this._previous = null; // the last chunk's { material, lastSrc }: the source-order rule
     this._failed = null;
     this._ended = false;
+    if (options.header) this._useHeader(options.header, (options.offset ?? 0) - options.header.headerBytes);
   }
 
   get done() {
@@ -65,30 +71,26 @@ export class DPDecoder {
 
   // The header once all of it has arrived (false until then).
   _readHeader() {
-    const q = this._queue, base = q.consumed;
-    if (q.available < DP_HEADER_BYTES) return false;
-    // Enough of the header to know its length; the checksum comes before the rest is trusted.
-    const reader = headerReaderOf(q.view(DP_HEADER_BYTES), base);
-    const headerBytes = reader.headerBytes(q.view(DP_HEADER_BYTES), base);
-    if (this.totalBytes !== undefined && headerBytes > this.totalBytes) {
-      throw new DPFormatError(`header_bytes ${headerBytes} exceeds the file's ${this.totalBytes} bytes`, base + 60);
+    const h = takeHeader(this._queue, this.totalBytes);
+    if (h === null) return false;
+    if (h.version !== 1) {
+      throw new DPFormatError(`a version-${h.version} file (a DP hierarchy) is read node by node (DPHierarchyDecoder)`, 4);
     }
-    if (q.available < headerBytes) return false;
-    if (crc32(q.bytes(headerBytes), 0, headerBytes - 4) !== q.view(headerBytes).getUint32(headerBytes - 4, true)) {
-      throw new DPFormatError('header checksum mismatch (corrupted file)', base + headerBytes - 4);
-    }
-    const h = reader.parse(q.view(headerBytes), base);
+    this._useHeader(h, this._queue.consumed - h.headerBytes);
+    return true;
+  }
+
+  // The chunks to come are h's: counts checked against the bytes there are, when known.
+  _useHeader(h, base) {
     const coding = CHUNK_CODINGS[h.encoding];
     if (this.totalBytes !== undefined) {
-      const least = h.headerBytes + h.chunkCount * (DP_CHUNK_HEADER_BYTES + 1) + h.dpCount * coding.minRecordBytes(h);
+      const least = base + h.headerBytes + h.chunkCount * (DP_CHUNK_HEADER_BYTES + 1) + h.dpCount * coding.minRecordBytes(h);
       if (least > this.totalBytes) {
-        throw new DPFormatError(`the header's counts need at least ${least} bytes, the file has ${this.totalBytes}`, 8);
+        throw new DPFormatError(`the header's counts need at least ${least - base} bytes, the file has ${this.totalBytes - base}`, base + 8);
       }
     }
-    q.take(headerBytes);
     this.header = h;
     this._coding = coding;
-    return true;
   }
 
   // The next chunk once all of it has arrived (null until then, and after the last).
@@ -131,6 +133,28 @@ export class DPDecoder {
     }
     if (q.available > 0) throw new DPFormatError('trailing bytes after the last chunk', q.consumed);
   }
+}
+
+/**
+ * The header from the front of queue q once all of it has arrived (null until then), its
+ * checksum checked before its fields are trusted; consumed from q. Any version.
+ */
+export function takeHeader(q, totalBytes) {
+  const base = q.consumed;
+  if (q.available < DP_HEADER_BYTES) return null;
+  // Enough of the header to know its length; the checksum comes before the rest is trusted.
+  const reader = headerReaderOf(q.view(DP_HEADER_BYTES), base);
+  const headerBytes = reader.headerBytes(q.view(DP_HEADER_BYTES), base);
+  if (totalBytes !== undefined && headerBytes > totalBytes) {
+    throw new DPFormatError(`header_bytes ${headerBytes} exceeds the file's ${totalBytes} bytes`, base + 60);
+  }
+  if (q.available < headerBytes) return null;
+  if (crc32(q.bytes(headerBytes), 0, headerBytes - 4) !== q.view(headerBytes).getUint32(headerBytes - 4, true)) {
+    throw new DPFormatError('header checksum mismatch (corrupted file)', base + headerBytes - 4);
+  }
+  const h = reader.parse(q.view(headerBytes), base);
+  q.take(headerBytes);
+  return h;
 }
 
 /** Decodes a whole file at once: { header, dps } with dps as concatChunks gives. */

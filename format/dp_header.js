@@ -54,7 +54,6 @@ export function fixedHeader(view, base) {
   if (h.dpCount > h.chunkCount * DP_MAX_CHUNK) {
     throw new DPFormatError(`dp_count ${h.dpCount} cannot fit in ${h.chunkCount} chunks of at most ${DP_MAX_CHUNK}`, base + 8);
   }
-  if (h.dpCount > h.sampleCount) throw new DPFormatError(`dp_count ${h.dpCount} exceeds sample_count ${h.sampleCount}`, base + 8);
   const problem = headerValueProblem(h);
   if (problem) throw new DPFormatError(problem, base + 24);
   h.s = Math.sqrt(2 * h.eps - h.eps * h.eps);
@@ -97,6 +96,8 @@ export const headerV1 = {
   /** The header from all of its bytes (view; the checksum already checked). */
   parse(view, base) {
     const h = fixedHeader(view, base);
+    // (version 2's dp_count counts every level's records, ring copies too: no such bound)
+    if (h.dpCount > h.sampleCount) throw new DPFormatError(`dp_count ${h.dpCount} exceeds sample_count ${h.sampleCount}`, base + 8);
     h.materials = readMaterials(view, DP_HEADER_BYTES, h.materialCount);
     return h;
   },

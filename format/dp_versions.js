@@ -5,9 +5,11 @@
 import { DP_MAGIC } from './dp_constants.js';
 import { DPFormatError } from './dp_format_error.js';
 import { headerV1 } from './dp_header.js';
+import { headerV2 } from './dp_header_v2.js';
 
 export const DP_VERSIONS = {
   1: headerV1,
+  2: headerV2,
 };
 
 /** The header reader for the file whose first 64 bytes are `view` (magic and version checked). */

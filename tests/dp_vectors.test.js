@@ -9,6 +9,7 @@ import path from 'node:path';
 import { loadCore } from '../cli/core_node.js';
 import { DPDecoder, decodeDP } from '../format/dp_decoder.js';
 import { root } from './cli_helpers.js';
+import { assertSameDp } from './dp_compare.js';
 
 const dir = path.join(root, 'tests', 'vectors');
 const vectors = readdirSync(dir).filter((f) => f.endsWith('.dp'));
@@ -17,12 +18,6 @@ const core = await loadCore();
 function expected(name) {
   const lines = readFileSync(path.join(dir, name.replace(/\.dp$/, '.jsonl')), 'utf8').trim().split('\n');
   return { header: JSON.parse(lines[0]), points: lines.slice(1).map((l) => JSON.parse(l)) };
-}
-
-// The JS decoder keeps f32 arrays: agree to single precision.
-function near(actual, want, what) {
-  const tol = 2e-6 * Math.max(1, Math.abs(want));
-  assert.ok(Math.abs(actual - want) <= tol, `${what}: ${actual} vs ${want}`);
 }
 
 test('the vectors cover both encodings, both source kinds and fitted parametric sizes', () => {
@@ -51,19 +46,7 @@ for (const file of vectors) {
     assert.equal(dps.count, want.points.length);
     assert.equal(header.dpCount, want.header.dps);
     assert.equal(header.sampleCount, want.header.samples);
-    want.points.forEach((p, i) => {
-      const src = Array.isArray(p.src) ? (p.src[0] * want.header.grid + p.src[1]) * want.header.grid + p.src[2] : p.src;
-      assert.equal(dps.src[i], src, `src of DP ${i}`);
-      for (const [key, field] of [['x', 'position'], ['u', 'u'], ['v', 'v'], ['n', 'n']]) {
-        for (let k = 0; k < 3; k++) near(dps[field][3 * i + k], p[key][k], `${key}[${k}] of DP ${i}`);
-      }
-      for (const key of ['ku', 'kv', 'a', 'b']) near(dps[key][i], p[key], `${key} of DP ${i}`);
-      assert.equal(dps.sized[i], p.sized ? 1 : 0, `sized of DP ${i}`);
-      for (let k = 0; k < 3; k++) {
-        assert.equal(dps.diffuse[3 * i + k], p.diffuse[k]);
-        assert.equal(dps.specular[3 * i + k], p.specular[k]);
-      }
-    });
+    want.points.forEach((p, i) => assertSameDp(dps, i, p, want.header.grid));
   });
 }
 

@@ -100,7 +100,9 @@ test('corrupt headers and chunks are refused with the byte offset (checksums res
   const { bytes } = sampleFile();
   const mutate = (fn) => { const b = Uint8Array.from(bytes); fn(new DataView(b.buffer), b); return resealDP(b); };
   rejects(mutate((d) => d.setUint8(0, 0x41)), /bad magic/);
-  rejects(mutate((d) => d.setUint16(4, 2, true)), /version 2/);
+  rejects(mutate((d) => d.setUint16(4, 3, true)), /version 3/);
+  // a version-1 header relabelled 2 lacks the node table version 2 needs
+  rejects(mutate((d) => d.setUint16(4, 2, true)), /header_bytes 68 too small/);
   rejects(mutate((d) => d.setUint8(6, 7)), /unknown encoding 7/);
   rejects(mutate((d) => d.setUint32(8, 100000, true)), /dp_count|counts need/);
   rejects(mutate((d) => d.setUint32(60, 64, true)), /header_bytes/);
