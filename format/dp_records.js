@@ -25,3 +25,13 @@ export function concatChunks(chunks) {
   }
   return out;
 }
+
+/** Records [records, k] of `picks`, in that order, as one set of arrays. */
+export function pickRecords(picks) {
+  const out = newRecords(picks.length);
+  picks.forEach(([c, k], i) => {
+    for (const name of FIELDS3) for (let j = 0; j < 3; j++) out[name][3 * i + j] = c[name][3 * k + j];
+    for (const name of FIELDS1) out[name][i] = c[name][k];
+  });
+  return out;
+}

@@ -25,7 +25,8 @@ export const BACKGROUND = [24, 26, 31]; // web/app/viewer.js
 /**
  * Starts the app server on a store of its own. Returns { base, close }.
  * slow: { '/url/path': bytesPerSecond } sends those files in pieces over time, so that
- * a download lasts long enough to watch what the page does meanwhile.
+ * a download lasts long enough to watch what the page does meanwhile; { '/url/path':
+ * { perSecond, body } } sends `body` (bytes) in place of the file.
  */
 export async function startServer({ slow = {} } = {}) {
   const dir = mkdtempSync(path.join(os.tmpdir(), 'diffpoints-app-test-'));
@@ -33,9 +34,9 @@ export async function startServer({ slow = {} } = {}) {
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://x');
     if (slow[url.pathname] && req.method === 'GET') {
-      const file = path.join(root, url.pathname);
-      const body = readFileSync(file);
-      const piece = 16384, perSecond = slow[url.pathname];
+      const given = slow[url.pathname];
+      const body = given.body ?? readFileSync(path.join(root, url.pathname));
+      const piece = 16384, perSecond = given.perSecond ?? given;
       res.writeHead(200, { 'Content-Type': 'application/octet-stream', 'Content-Length': body.length, 'Cache-Control': 'no-store' });
       let at = 0;
       const tick = () => {
@@ -113,13 +114,18 @@ export async function snapshot(page) {
   return PNG.sync.read(Buffer.from(url.split(',')[1], 'base64'));
 }
 
+/** 1 for each pixel not the app's background colour, else 0. */
+export function foregroundMask(img) {
+  const mask = new Uint8Array(img.data.length / 4);
+  for (let i = 0; i < img.data.length; i += 4) {
+    if (Math.abs(img.data[i] - BACKGROUND[0]) + Math.abs(img.data[i + 1] - BACKGROUND[1]) + Math.abs(img.data[i + 2] - BACKGROUND[2]) > 6) mask[i / 4] = 1;
+  }
+  return mask;
+}
+
 /** Pixels not the app's background colour. */
 export function foreground(img) {
-  let n = 0;
-  for (let i = 0; i < img.data.length; i += 4) {
-    if (Math.abs(img.data[i] - BACKGROUND[0]) + Math.abs(img.data[i + 1] - BACKGROUND[1]) + Math.abs(img.data[i + 2] - BACKGROUND[2]) > 6) n++;
-  }
-  return n;
+  return foregroundMask(img).reduce((s, x) => s + x, 0);
 }
 
 /** Mean absolute difference per channel (0..255) of two images of one size. */

@@ -10,6 +10,7 @@ import { CoreClient } from './core_client.js';
 import { Viewer, BASELINES, MODE_LABELS } from './app/viewer.js';
 import { MODES } from './render/render_modes.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
+import { lodStatsLine } from './lod/lod_stats.js';
 import { readInput, ACCEPT } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
 import { uploadScene, uploadThumbnail, shareLink } from './app/share.js';
@@ -59,6 +60,7 @@ function renderStats() {
     if (hook.streaming) lines.push(`streaming ${fmt(s.dps)} / ${fmt(total)} DPs · ${fmtBytes(bytes)} / ${fmtBytes(totalBytes)}`);
     else lines.push(`${fmt(s.dps)} DPs · ${fmtBytes(totalBytes)} · ${s.dps ? ((totalBytes ?? bytes) / s.dps).toFixed(2) : '–'} bytes/DP`);
   }
+  if (s.lod) lines.push(lodStatsLine(s.lod));
   for (const p of s.panes) {
     const label = MODE_LABELS[p.mode] ?? p.mode;
     lines.push(`${label}: ${p.primitives ? `${fmt(p.primitives)} ${p.unit}` : 'nothing drawn'}`);
@@ -160,6 +162,13 @@ async function loadDP(reader, meta) {
           await viewer.drawNow();
         }
       },
+      onNodes: async (nodes) => {
+        viewer.appendNodes(nodes);
+        if (!firstDrawn) {
+          firstDrawn = true;
+          await viewer.drawNow();
+        }
+      },
       onProgress: (p) => {
         hook.bytes = p.bytes;
         const what = `${meta.verb ?? 'loading'} ${name}: ${fmt(p.dps)}${p.dpCount ? ` / ${fmt(p.dpCount)}` : ''} DPs, ${fmtBytes(p.bytes)}${p.total ? ` / ${fmtBytes(p.total)}` : ''}`;
@@ -215,9 +224,11 @@ async function loadDP(reader, meta) {
   updateButtons();
   updateBuildable();
   const h = result.header;
-  const done = meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  let done = meta.doneMessage ?? `${name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  // a version-2 file cut short or corrupt opens up to its last valid node, and says so
+  if (result.incomplete) done = `${name}: the file is incomplete, coarser levels stand in: ${result.incomplete}`;
   // what the link got wrong stays in view after the scene it opened has loaded
-  showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote);
+  showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote || !!result.incomplete);
   renderStats();
   return true;
 }
@@ -357,7 +368,7 @@ function viewState() {
   return {
     mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided,
     camera: viewer.getCameraState(), lights: viewer.lights, shininess: viewer.shininess, ambient: viewer.ambient,
-    material: viewer.material,
+    material: viewer.material, budget: viewer.budget,
   };
 }
 
@@ -517,6 +528,7 @@ if (!viewer.ok) {
   try {
     if (vs.mode) viewer.setMode(vs.mode);
     if (vs.split) viewer.setSplit(true, vs.baseline);
+    if (vs.budget) viewer.setBudget(vs.budget);
   } catch (e) {
     showMessage(e.message, true);
   }

@@ -2,6 +2,7 @@
 // render mode, split screen and difference view, the camera's up axis, lights (count,
 // shininess, ambient; each light's type, position or direction, diffuse and specular
 // colour), a material override, and the snapshot's size and overlay.
+import { MAX_BUDGET } from '../lod/lod_scene.js';
 import GUI from 'lil-gui';
 import { BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
 import { MODES } from '../render/render_modes.js';
@@ -56,6 +57,7 @@ export function createPanel(container, o) {
   const view = {
     mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up,
     doubleSided: viewer.doubleSided, difference: !!viewer.difference, resetCamera: () => viewer.resetCamera(),
+    budget: budgetValue(viewer.budget),
   };
   const fv = gui.addFolder('View');
   const changed = () => o.onViewChange?.();
@@ -69,6 +71,9 @@ export function createPanel(container, o) {
     difference: fv.add(view, 'difference').name('difference vs reference').onChange((on) => { viewer.setDifference(on); changed(); }),
     up: fv.add(view, 'up', ['y', 'z']).name('up axis').onChange((u) => { viewer.setUp(u); changed(); }),
     doubleSided: fv.add(view, 'doubleSided').name('double-sided').onChange((d) => { viewer.setDoubleSided(d); changed(); }),
+    // level of detail (version-2 scenes): the most DPs drawn, 0 for no cap
+    budget: fv.add(view, 'budget', 0, MAX_BUDGET, 1000).name('DP budget (0 = none)')
+      .onFinishChange((b) => { viewer.setBudget(b > 0 ? b : Infinity); changed(); }),
   };
   fv.add(view, 'resetCamera').name('reset camera');
 
@@ -162,7 +167,7 @@ export function createPanel(container, o) {
     gui,
     /** Re-reads the viewer's state (after a scene loads or a URL state is applied). */
     refresh() {
-      Object.assign(view, { mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided, difference: !!viewer.difference });
+      Object.assign(view, { mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided, difference: !!viewer.difference, budget: budgetValue(viewer.budget) });
       for (const c of Object.values(viewCtl)) c.updateDisplay();
       lights = viewer.lights.map(panelLight);
       lightsState.count = lights.length;
@@ -194,3 +199,6 @@ export function createPanel(container, o) {
     snapshotValues,
   };
 }
+
+// The slider's value for a budget: 0 for none.
+const budgetValue = (b) => (Number.isFinite(b) ? b : 0);

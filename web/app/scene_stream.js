@@ -3,7 +3,7 @@
 // header and every completed chunk on as they come, so that the viewer can draw while the
 // rest is still arriving. Between pieces it yields to the event loop: frames, input and
 // progress bars keep going.
-import { DPDecoder } from '../../format/dp_decoder.js';
+import { DPFileDecoder } from '../../format/dp_file_decoder.js';
 
 export const MEMORY_SLICE = 1 << 16;
 // A network read can hand over megabytes at once (a fast or local server): it is decoded
@@ -77,12 +77,15 @@ export async function fetchReader(url, signal) {
 
 /**
  * Decodes a .dp file from `reader` as it arrives.
- * hooks: onHeader(header, total), onChunks(chunks, progress) (may return a promise: reading
- * waits for it), onProgress({ bytes, total, dps, dpCount }); isCancelled() stops early.
- * Returns { header, bytes (the whole file, Uint8Array), chunks: number }.
+ * hooks: onHeader(header, total), onChunks(chunks, progress) (version 1) or onNodes(nodes,
+ * progress) (version 2; may return a promise: reading waits for it), onProgress({ bytes,
+ * total, dps, dpCount }); isCancelled() stops early.
+ * Returns { header, bytes (the whole file, Uint8Array), chunks: number, incomplete } with
+ * incomplete, for a version-2 file, why nodes are missing (a truncated or corrupt file opens
+ * up to its last valid node), else null.
  */
 export async function streamDP(reader, hooks = {}) {
-  const dec = new DPDecoder({ totalBytes: reader.total });
+  const dec = new DPFileDecoder({ totalBytes: reader.total });
   const parts = [];
   let received = 0, dps = 0, nChunks = 0, headerSent = false;
   const progress = () => ({ bytes: received, total: reader.total, dps, dpCount: dec.header?.dpCount });
@@ -98,7 +101,7 @@ export async function streamDP(reader, hooks = {}) {
         const piece = value.slice(at, Math.min(value.length, at + FEED_SLICE));
         parts.push(piece);
         received += piece.length;
-        const chunks = dec.feed(piece);
+        const { chunks, nodes } = dec.feed(piece);
         if (!headerSent && dec.header) {
           headerSent = true;
           await hooks.onHeader?.(dec.header, reader.total);
@@ -107,6 +110,10 @@ export async function streamDP(reader, hooks = {}) {
           for (const c of chunks) dps += c.count;
           nChunks += chunks.length;
           await hooks.onChunks?.(chunks, progress());
+        }
+        if (nodes.length) {
+          for (const n of nodes) dps += n.node.dpCount;
+          await hooks.onNodes?.(nodes, progress());
         }
         hooks.onProgress?.(progress());
         await nextTask();
@@ -121,5 +128,5 @@ export async function streamDP(reader, hooks = {}) {
   const bytes = new Uint8Array(received);
   let at = 0;
   for (const p of parts) { bytes.set(p, at); at += p.length; }
-  return { header: dec.header, bytes, chunks: nChunks };
+  return { header: dec.header, bytes, chunks: nChunks, incomplete: dec.incomplete };
 }

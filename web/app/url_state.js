@@ -7,7 +7,8 @@
 //     equal is written with one, d,x,y,z,r,g,b — the form of links made before lights
 //     had two colours, which are still read (that colour for both).
 //   shin=40  amb=0.06  kd=r,g,b  ks=r,g,b (material override, 0..1)
-export const HASH_KEYS = ['mode', 'split', 'up', 'ds', 'cam', 'lights', 'shin', 'amb', 'kd', 'ks'];
+//   budget=500000 (the most DPs a version-2 scene draws, absent for no budget)
+export const HASH_KEYS = ['mode', 'split', 'up', 'ds', 'cam', 'lights', 'shin', 'amb', 'kd', 'ks', 'budget'];
 
 const num = (x) => {
   if (!Number.isFinite(x)) return '0';
@@ -54,6 +55,7 @@ export function encodeHash(state) {
     p.set('kd', state.material.diffuse.map(num).join(','));
     p.set('ks', state.material.specular.map(num).join(','));
   }
+  if (Number.isFinite(state.budget) && state.budget > 0) p.set('budget', String(Math.round(state.budget)));
   return p.toString().replace(/%2C/g, ',').replace(/%3B/g, ';');
 }
 
@@ -105,6 +107,10 @@ export function decodeHash(hash, { modes = null, baselines = null } = {}) {
   if (p.has('kd') || p.has('ks')) {
     const kd = numbers(p.get('kd'), 3), ks = numbers(p.get('ks'), 3);
     if (kd && ks) out.material = { override: true, diffuse: kd, specular: ks }; else bad('kd/ks');
+  }
+  if (p.has('budget')) {
+    const b = Number(p.get('budget'));
+    if (Number.isInteger(b) && b > 0) out.budget = b; else bad('budget');
   }
   return { state: out, ignored };
 }

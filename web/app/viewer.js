@@ -20,6 +20,7 @@ import { falseColorRange } from '../render/debug_views.js';
 import { makeCamera, boundsSphere, DEFAULT_VIEW, DEFAULT_FOV } from '../render/view.js';
 import { defaultLights, lightColors, MAX_LIGHTS, DEFAULT_SHININESS, DEFAULT_AMBIENT } from '../render/lights.js';
 import { pixelError, heatColor } from '../render/image_error.js';
+import { LodScene } from '../lod/lod_scene.js';
 
 THREE.ColorManagement.enabled = false; // as render_page.js: colours are linear, unconverted
 
@@ -506,7 +507,10 @@ export class Viewer {
       mesh: new DPMesh(header.dpCount), meshId: ++this.meshCounter,
       chunks: [], loaded: 0, dps: null, effective: null, complete: false,
       center, radius, reference: opts.reference ?? null, referenceMesh: null, radii: null,
+      lod: null,
     };
+    // a version-2 file: a hierarchy, drawn by level of detail
+    if (header.version === 2) this.scene.lod = new LodScene(header, this.scene.mesh, { budget: this.budget ?? Infinity });
     if (!opts.keepView) {
       if (opts.up) {
         this.up = opts.up;
@@ -532,11 +536,27 @@ export class Viewer {
     this.requestDraw();
   }
 
+  /** Nodes of a version-2 scene (format/dp_hierarchy_decoder.js): drawn as its cut allows. */
+  appendNodes(results) {
+    const sc = this.scene;
+    if (!sc?.lod) return;
+    sc.lod.add(results.map((r) => (r.dps ? { ...r, dps: recolor(r.dps, this.material) } : r)));
+    sc.loaded = sc.mesh.count;
+    this.requestDraw();
+  }
+
+  /** Caps the DPs a version-2 scene draws (web/lod/view_cut.js). */
+  setBudget(budget) {
+    this.budget = budget;
+    if (this.scene?.lod) this.scene.lod.budget = budget;
+    this.requestDraw();
+  }
+
   /** All chunks are in: the baselines (which need every sample) can be built. */
   endScene() {
     const sc = this.scene;
     if (!sc || sc.complete) return;
-    sc.dps = concatChunks(sc.chunks);
+    sc.dps = sc.lod ? sc.lod.cutDps() : concatChunks(sc.chunks);
     sc.chunks = [];
     sc.complete = true;
     this.requestDraw();
@@ -582,7 +602,7 @@ export class Viewer {
         mode, mesh, rig, normalMaps: this.normalMaps, doubleSided, debug, width: p.width, height: p.height,
         bbox: [sc.header.bboxMin, sc.header.bboxMax],
       });
-      return { draw: (r, c) => dr.draw(r, c), dispose: () => dr.dispose?.(), primitives: () => mesh.count, unit: 'DPs' };
+      return { draw: (r, c) => dr.draw(r, c), dispose: () => dr.dispose?.(), primitives: () => mesh.drawnCount, unit: 'DPs' };
     }
     if (SPLAT_MODES.includes(mode)) {
       if (!sc.complete) return { note: `${MODE_LABELS[mode]}: waits for the whole scene…` };
@@ -706,6 +726,7 @@ export class Viewer {
     const f = this.frame;
     const sc = this.scene;
     this._clipPlanes(this.camera);
+    sc?.lod?.update(this.camera, this._pane('main').height);
     f.t0 = performance.now();
     const fences = [];
     const drawn = [];
@@ -764,6 +785,7 @@ export class Viewer {
     return {
       mode: this.mode, split: this.split, baseline: this.baseline,
       dps: sc ? sc.loaded : 0, dpCount: sc ? sc.header.dpCount : 0, complete: sc ? sc.complete : false,
+      lod: sc?.lod ? sc.lod.stats() : null,
       panes: f.last?.drawn ?? [], frameMs: f.ms, draws: f.draws, difference: this.difference?.last ?? null,
     };
   }

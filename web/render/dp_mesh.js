@@ -131,7 +131,28 @@ export class DPMesh {
   _setRange() {
     const p = this.path;
     if (p.kind === 'instanced') this.geometry.instanceCount = Math.ceil(this.count / p.k);
-    else this.geometry.setDrawRange(0, 6 * this.count); // 6 indices, or 6 vertices, a DP
+    else this.geometry.setDrawRange(0, 6 * this.drawnCount); // 6 indices, or 6 vertices, a DP
+  }
+
+  /** DPs drawn: all of them, or those drawOnly chose. */
+  get drawnCount() {
+    return this._drawn ?? this.count;
+  }
+
+  /**
+   * Draws only the DPs at `indices` (Uint32Array, mesh order; the indexed path): a level of
+   * detail's cut of what the mesh holds (web/lod/lod_scene.js). null draws them all again.
+   */
+  drawOnly(indices) {
+    if (this.path.kind !== 'indexed') throw new Error(`DPMesh: drawOnly needs the indexed path, not '${this.pathName}'`);
+    const idx = this.geometry.index.array;
+    if (indices === null) idx.set(quadIndices(this.capacity));
+    else {
+      for (let q = 0; q < indices.length; q++) writeQuad(idx, q, indices[q]);
+    }
+    this._drawn = indices === null ? null : indices.length;
+    this.geometry.index.needsUpdate = true;
+    this._setRange();
   }
 
   /**
@@ -149,11 +170,7 @@ export class DPMesh {
     }
     order.sort((a, b) => d[a] - d[b]);
     const idx = this.geometry.index.array;
-    for (let q = 0; q < n; q++) {
-      const b = 4 * order[q], o = 6 * q;
-      idx[o] = b; idx[o + 1] = b + 1; idx[o + 2] = b + 2;
-      idx[o + 3] = b; idx[o + 4] = b + 2; idx[o + 5] = b + 3;
-    }
+    for (let q = 0; q < n; q++) writeQuad(idx, q, order[q]);
     this.geometry.index.needsUpdate = true;
     return true;
   }
@@ -171,12 +188,15 @@ export class DPMesh {
 
 export function quadIndices(quads) {
   const idx = new Uint32Array(6 * quads);
-  for (let q = 0; q < quads; q++) {
-    const b = 4 * q, o = 6 * q;
-    idx[o] = b; idx[o + 1] = b + 1; idx[o + 2] = b + 2;
-    idx[o + 3] = b; idx[o + 4] = b + 2; idx[o + 5] = b + 3;
-  }
+  for (let q = 0; q < quads; q++) writeQuad(idx, q, q);
   return idx;
+}
+
+// Quad q of an index buffer draws DP `dp`: two triangles over its 4 vertices.
+function writeQuad(idx, q, dp) {
+  const b = 4 * dp, o = 6 * q;
+  idx[o] = b; idx[o + 1] = b + 1; idx[o + 2] = b + 2;
+  idx[o + 3] = b; idx[o + 4] = b + 2; idx[o + 5] = b + 3;
 }
 
 /** World-space corners of every DP rectangle, 4 a DP in corner order (bench baseline). */
