@@ -1,8 +1,8 @@
-// POST /api/scenes: the body is a `.dp` file. It is validated whole by the same decoder
-// the browser uses, while it streams to the store, so an invalid or oversized file is
+// POST /api/scenes: the body is a `.dp` file, either version. It is validated whole (a
+// version-2 file with every node present) by the same decoder the browser uses, while it streams to the store, so an invalid or oversized file is
 // refused without ever becoming a scene, and what an upload holds in memory is bounded
 // by the upload budget (server/upload_body.js).
-import { DPDecoder } from '../format/dp_decoder.js';
+import { DPFileDecoder } from '../format/dp_file_decoder.js';
 import { DPFormatError } from '../format/dp_format_error.js';
 import { closeLingering } from './lingering_close.js';
 import { sendJson } from './respond.js';
@@ -18,7 +18,7 @@ async function* validated(chunks, decoder) {
     decoder.feed(chunk);
     yield chunk;
   }
-  decoder.end();
+  decoder.endWhole();
 }
 
 // A refusal, maybe mid-body: answered, then the connection closes lingering
@@ -41,7 +41,7 @@ export async function uploadScene(req, res, store, limits) {
     const { status, message, headers } = overBudget();
     return no(status, message, headers);
   }
-  const decoder = new DPDecoder({ totalBytes: declared });
+  const decoder = new DPFileDecoder({ totalBytes: declared });
   let stored;
   try {
     stored = await store.put(validated(uploadBody(req, limits, held), decoder));

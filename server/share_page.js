@@ -5,7 +5,7 @@
 import { readFile } from 'node:fs/promises';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { DPDecoder } from '../format/dp_decoder.js';
+import { DPFileDecoder } from '../format/dp_file_decoder.js';
 import { THUMBNAIL_HEIGHT, THUMBNAIL_WIDTH } from './scene_thumbnail.js';
 
 const INDEX = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', 'web', 'index.html');
@@ -15,7 +15,7 @@ const fmt = (n) => Number(n).toLocaleString('en-US');
 
 /** The scene's .dp header, read from the store's first bytes of it. */
 async function sceneHeader(store, id, size) {
-  const decoder = new DPDecoder({ totalBytes: size });
+  const decoder = new DPFileDecoder({ totalBytes: size });
   const body = await store.open(id, { start: 0, end: size - 1 });
   try {
     for await (const chunk of body) {

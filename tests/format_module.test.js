@@ -25,7 +25,7 @@ test('the server imports nothing from web/: it reads .dp and PNG files through f
     for (const spec of importsOf(file)) assert.doesNotMatch(spec, /^\.\.\/web\//, `${path.relative(root, file)} imports ${spec}`);
   }
   const upload = importsOf(path.join(root, 'server', 'scene_upload.js'));
-  assert.ok(upload.includes('../format/dp_decoder.js'), 'the upload is validated by format/dp_decoder.js');
+  assert.ok(upload.includes('../format/dp_file_decoder.js'), 'the upload is validated by format/dp_file_decoder.js');
 });
 
 test('the test-only encoder is not shipped with the page', () => {

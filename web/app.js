@@ -11,6 +11,7 @@ import { Viewer, BASELINES, MODE_LABELS } from './app/viewer.js';
 import { MODES } from './render/render_modes.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
 import { lodStatsLine } from './lod/lod_stats.js';
+import { NodeFetcher } from './lod/node_fetcher.js';
 import { readInput, ACCEPT } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
 import { uploadScene, uploadThumbnail, shareLink } from './app/share.js';
@@ -135,6 +136,8 @@ async function loadDP(reader, meta) {
           up: vs.up ?? fileUp ?? 'y', doubleSided: vs.doubleSided ?? parametric,
           camera: vs.camera, lights: vs.lights, shininess: vs.shininess, ambient: vs.ambient,
         });
+        // a version-2 scene on a server: the nodes the view wants come by Range, out of file order
+        if (myScene.lod && meta.rangeUrl) myScene.lod.fetcher = rangeFetcher(meta.rangeUrl, myScene, name);
         firstView = !meta.keepView && hook.upChoice === 'default' ? { camera: viewer.getCameraState(), lights: !vs.lights } : null;
         setSceneName(name);
         current.source = meta.source ?? null;
@@ -231,6 +234,13 @@ async function loadDP(reader, meta) {
   showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote || !!result.incomplete);
   renderStats();
   return true;
+}
+
+function rangeFetcher(url, scene, name) {
+  return new NodeFetcher(url, scene.header, (i) => scene.lod.present[i], {
+    onNodes: (nodes) => { if (viewer.scene === scene) viewer.appendNodes(nodes); },
+    onError: (m) => { if (viewer.scene === scene) showMessage(`${name}: ${m}`, true); },
+  });
 }
 
 // Neither the link nor the file said which way is up: the shape decides (up_axis.js),
@@ -542,7 +552,7 @@ if (!viewer.ok) {
     showViewportMessage('this link names no valid scene (?scene=<id>)', true);
     showMessage(['bad ?scene= parameter', linkNote].filter(Boolean).join('; '), true);
   } else if (id) {
-    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id, linkNote });
+    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id, linkNote, rangeUrl: sceneUrl(id) });
   } else {
     const src = DEFAULT_SCENE.source;
     // the scene's source model, read by the core when the reference view is first shown

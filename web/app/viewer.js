@@ -565,6 +565,7 @@ export class Viewer {
   disposeScene() {
     for (const p of this.panes) p.dispose();
     if (this.scene) this.scene.mesh.dispose();
+    this.scene?.lod?.fetcher?.stop();
     this.scene = null;
   }
 

@@ -27,6 +27,7 @@ export class LodScene {
     this.nodesLoaded = 0;
     this.last = { cut: [], records: 0, wanted: [], limited: false, drawn: 0 };
     this._key = '';
+    this.fetcher = null; // a NodeFetcher (node_fetcher.js), where the scene came from a server
     this._boxes = this.nodes.map((n) => new THREE.Box3(new THREE.Vector3(...n.boxMin), new THREE.Vector3(...n.boxMax)));
     // the coarsest level is always drawn: the least a budget can be
     this.floor = this.nodes.reduce((s, n) => s + (n.level === header.levels.length - 1 ? n.dpCount : 0), 0);
@@ -65,6 +66,7 @@ export class LodScene {
       r.drawn = this._draw(r.cut);
     } else r.drawn = this.last.drawn;
     this.last = r;
+    this.fetcher?.want(r.wanted);
     return r;
   }
 

@@ -44,7 +44,11 @@ export function viewCut(nodes, present, children, view) {
   const cut = [], wanted = [];
   let records = 0, limited = false;
   for (const n of nodes) {
-    if (n.parent !== NO_PARENT || !present[n.index]) continue;
+    if (n.parent !== NO_PARENT) continue;
+    if (!present[n.index]) {
+      wanted.push(n.index);
+      continue;
+    }
     records += n.dpCount;
     push(n.index);
   }
