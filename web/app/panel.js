@@ -4,7 +4,8 @@
 // colour), a material override, and the snapshot's size and overlay.
 import { MAX_BUDGET } from '../lod/lod_scene.js';
 import GUI from 'lil-gui';
-import { BASELINES, MODE_LABELS, MAX_LIGHTS } from './viewer.js';
+import { MAX_LIGHTS } from '../render/lights.js';
+import { BASELINES, MODE_LABELS } from './mode_labels.js';
 import { MODES } from '../render/render_modes.js';
 
 const optionsOf = (modes) => Object.fromEntries(modes.map((m) => [MODE_LABELS[m] ?? m, m]));

@@ -33,18 +33,29 @@ export class LodScene {
     this.floor = this.nodes.reduce((s, n) => s + (n.level === header.levels.length - 1 ? n.dpCount : 0), 0);
   }
 
-  /** Nodes decoded ({ index, node, dps }), their DPs already in the form the mesh takes. */
-  add(results) {
+  /** Nodes decoded ({ index, node, dps }); prepare(dps) gives what the mesh takes (colours). */
+  add(results, prepare = (dps) => dps) {
     for (const { index, node, dps } of results) {
       if (this.present[index]) continue;
       this.first[index] = this.mesh.count;
-      if (dps) this.mesh.append(dps);
+      if (dps) this.mesh.append(prepare(dps));
       this.dps[index] = dps;
       this.present[index] = true;
       this.bytesLoaded += node.bytes;
       this.nodesLoaded++;
     }
     this._key = ''; // the cut may change
+  }
+
+  /** The nodes in, packed anew into `mesh` (new colours): the cut is drawn from it. */
+  remesh(mesh, prepare) {
+    this.mesh = mesh;
+    this.nodes.forEach((n, i) => {
+      if (!this.present[i]) return;
+      this.first[i] = mesh.count;
+      if (this.dps[i]) mesh.append(prepare(this.dps[i]));
+    });
+    this._key = '';
   }
 
   /** Picks the cut for `camera` (a THREE.PerspectiveCamera, matrices current) on a view `height` pixels high. */
