@@ -27,7 +27,8 @@ export { BACKGROUND };
  * Starts the app server on a store of its own. Returns { base, close }.
  * slow: { '/url/path': bytesPerSecond } sends those files in pieces over time, so that
  * a download lasts long enough to watch what the page does meanwhile; { '/url/path':
- * { perSecond, body } } sends `body` (bytes) in place of the file.
+ * { perSecond, body, allowed } } sends `body` (bytes) in place of the file, and never more
+ * than allowed() bytes of it where that is given (a download held at a chosen point).
  */
 export async function startServer({ slow = {} } = {}) {
   const dir = mkdtempSync(path.join(os.tmpdir(), 'diffpoints-app-test-'));
@@ -42,8 +43,10 @@ export async function startServer({ slow = {} } = {}) {
       let at = 0;
       const tick = () => {
         if (res.destroyed) return;
-        res.write(body.subarray(at, Math.min(body.length, at + piece)));
-        at += piece;
+        const end = Math.min(body.length, at + piece, given.allowed?.() ?? Infinity);
+        if (end === at) return void setTimeout(tick, 20);
+        res.write(body.subarray(at, end));
+        at = end;
         if (at >= body.length) res.end();
         else setTimeout(tick, (1000 * piece) / perSecond);
       };

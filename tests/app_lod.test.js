@@ -47,7 +47,8 @@ test('a slow version-2 download: the whole model early, no hole at any sampled m
   await page.goto(f.srv.base);
   for (let t = 0; t < 200; t++) {
     const s = await page.evaluate(() => window.diffpoints?.stats);
-    if (s?.lod?.nodesLoaded > 0) samples.push({ stats: s, img: await snapshot(page) });
+    // from the first frame that draws anything (nothing is drawn before the whole coarsest level)
+    if (s?.lod?.drawn > 0) samples.push({ stats: s, img: await snapshot(page) });
     if (s?.loads >= 1 && s.idle) break;
     await page.waitForTimeout(150);
   }
@@ -61,6 +62,8 @@ test('a slow version-2 download: the whole model early, no hole at any sampled m
   const area = mask.reduce((s, x) => s + x, 0);
   assert.ok(area > 5000, `the finished model covers ${area} pixels`);
   const early = samples.filter((s) => s.stats.lod.bytesLoaded < 0.5 * file.length);
+  assert.ok(samples[0].stats.lod.bytesLoaded <= 0.25 * file.length, `first frame after ${samples[0].stats.lod.bytesLoaded} of ${file.length} bytes`);
+  assert.deepEqual(samples[0].stats.lod.levels, [2], 'the first frame is the coarsest level');
   assert.ok(early.length >= 2, `${early.length} samples before half the bytes`);
   for (const [k, s] of samples.entries()) {
     const h = holes(s.img, mask);

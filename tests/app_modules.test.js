@@ -75,6 +75,14 @@ test('malformed hash parameters are left out and named', () => {
   assert.deepEqual(decodeHash('').state, {});
 });
 
+test('the DP budget in the hash: a positive integer, absent for no budget', () => {
+  assert.equal(encodeHash({ budget: 250000 }), 'budget=250000');
+  assert.equal(encodeHash({ budget: Infinity }), '');
+  assert.equal(encodeHash({ budget: undefined }), '');
+  assert.deepEqual(decodeHash('#budget=250000').state, { budget: 250000 });
+  for (const bad of ['budget=0', 'budget=-5', 'budget=1.5', 'budget=many']) assert.deepEqual(decodeHash(bad), { state: {}, ignored: ['budget'] }, bad);
+});
+
 test('scene ids from ?scene=', () => {
   const id = 'a'.repeat(64);
   assert.equal(sceneIdFrom(`?scene=${id}`), id);

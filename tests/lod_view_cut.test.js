@@ -65,3 +65,20 @@ test('refinement goes where the view is: invisible or small nodes stay coarse, m
   assert.deepEqual(bare.cut, []);
   assert.deepEqual(bare.wanted, nodes.filter((n) => n.level === 2).map((n) => n.index), 'the coarsest nodes first');
 });
+
+test('wholeRoots: nothing is drawn until every coarsest node is in, then the whole model', () => {
+  // a finer delta: more coarsest DPs than one node holds
+  const t = run(['build', path.join(dir, 'torus.ply'), '-o', path.join(dir, 'fine.dp'), '--levels', '3', '--delta', '0.01', '--eps', '0.05']);
+  assert.equal(t.code, 0, t.stderr);
+  const { nodes } = decodeHierarchy(readFileSync(path.join(dir, 'fine.dp')));
+  const children = nodeChildren(nodes);
+  const roots = nodes.filter((n) => n.level === 2);
+  assert.ok(roots.length > 1, `${roots.length} coarsest nodes`);
+  const present = nodes.map((n) => n.index < roots[roots.length - 1].index); // all but the last root
+  const partial = viewCut(nodes, present, children, { ...everywhere, wholeRoots: true });
+  assert.deepEqual(partial.cut, []);
+  assert.deepEqual(partial.wanted, [roots[roots.length - 1].index]);
+  assert.ok(viewCut(nodes, present, children, everywhere).cut.length > 0, 'without it, the roots in are drawn');
+  const all = nodes.map((n) => n.level === 2);
+  assert.deepEqual(viewCut(nodes, all, children, { ...everywhere, wholeRoots: true }).cut, roots.map((n) => n.index));
+});

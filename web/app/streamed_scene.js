@@ -53,6 +53,7 @@ export class StreamedScene {
   /** All chunks are in (or no more will come). */
   end() {
     if (this.complete) return;
+    if (this.lod) this.lod.ended = true;
     this.dps = this.lod ? this.lod.cutDps() : concatChunks(this.chunks);
     this.chunks = [];
     this.complete = true;

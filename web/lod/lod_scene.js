@@ -26,7 +26,10 @@ export class LodScene {
     this.bytesLoaded = 0;
     this.nodesLoaded = 0;
     this.last = { cut: [], records: 0, wanted: [], limited: false, drawn: 0 };
-    this._key = '';
+    this._key = null; // the cut drawn, as text (null: none chosen yet, so the first is drawn)
+    // until the download ends, nothing is drawn before every coarsest node is in: the whole
+    // model at once, never a part of it; after, what arrived (a file cut short) is drawn
+    this.ended = false;
     this.fetcher = null; // a NodeFetcher (node_fetcher.js), where the scene came from a server
     this._boxes = this.nodes.map((n) => new THREE.Box3(new THREE.Vector3(...n.boxMin), new THREE.Vector3(...n.boxMax)));
     // the coarsest level is always drawn: the least a budget can be
@@ -44,7 +47,7 @@ export class LodScene {
       this.bytesLoaded += node.bytes;
       this.nodesLoaded++;
     }
-    this._key = ''; // the cut may change
+    this._key = null; // the cut may change
   }
 
   /** The nodes in, packed anew into `mesh` (new colours): the cut is drawn from it. */
@@ -55,7 +58,7 @@ export class LodScene {
       this.first[i] = mesh.count;
       if (this.dps[i]) mesh.append(prepare(this.dps[i]));
     });
-    this._key = '';
+    this._key = null;
   }
 
   /** Picks the cut for `camera` (a THREE.PerspectiveCamera, matrices current) on a view `height` pixels high. */
@@ -65,7 +68,7 @@ export class LodScene {
     const perUnit = height / (2 * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2));
     const eye = camera.position, levels = this.header.levels, least = 1e-9 * this.header.diagonal;
     const view = {
-      budget: this.budget, threshold: this.threshold,
+      budget: this.budget, threshold: this.threshold, wholeRoots: !this.ended,
       visible: (i) => frustum.intersectsBox(this._boxes[i]),
       // a rectangle of the node's level is at most its delta wide (SPEC §1), at the box's nearest point
       pixels: (i) => (levels[this.nodes[i].level].delta * perUnit) / Math.max(this._boxes[i].distanceToPoint(eye), least),

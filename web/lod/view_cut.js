@@ -9,12 +9,13 @@ import { NO_PARENT } from '../../format/dp_header_v2.js';
 /**
  * nodes, present, children: format/dp_hierarchy_decoder.js and format/dp_cut.js.
  * view: { pixels(i) → on-screen size of node i's rectangles, visible(i) → bool,
- *         budget (records at most; the coarsest level is always drawn), threshold (pixels) }
+ *         budget (records at most; the coarsest level is always drawn), threshold (pixels),
+ *         wholeRoots (draw nothing until every coarsest node is in: the whole model at once) }
  * Returns { cut (node indices, table order), records (their DPs, ring copies counted),
  *           wanted (missing nodes, most wanted first), limited (the budget stopped a refinement) }.
  */
 export function viewCut(nodes, present, children, view) {
-  const { budget = Infinity, threshold = 1 } = view;
+  const { budget = Infinity, threshold = 1, wholeRoots = false } = view;
   const open = []; // [priority, node]: a binary max-heap on priority
   const push = (i) => {
     open.push([view.visible(i) ? view.pixels(i) : -1, i]);
@@ -52,6 +53,7 @@ export function viewCut(nodes, present, children, view) {
     records += n.dpCount;
     push(n.index);
   }
+  if (wholeRoots && wanted.length) return { cut: [], records: 0, wanted, limited: false };
   while (open.length) {
     const [priority, i] = pop();
     const kids = children[i];
