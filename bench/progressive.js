@@ -11,7 +11,7 @@
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
-import { foregroundMask, launchBrowser, models as modelDir, openPage, snapshot, startServer, waitLoaded, BACKGROUND } from '../tests/app_helpers.js';
+import { holesIn, innerMask, launchBrowser, models as modelDir, openPage, snapshot, startServer, waitLoaded, BACKGROUND } from '../tests/app_helpers.js';
 import { run, tempDir } from '../tests/cli_helpers.js';
 import { pixelError } from '../web/render/image_error.js';
 import { markdownTable } from './markdown_table.js';
@@ -22,18 +22,6 @@ const MODELS = { teapot: 'teapot.bpt', bunny: 'stanford-bunny.obj', igea: 'igea.
 const FRACTIONS = [0.05, 0.1, 0.25, 0.5, 1];
 const perSecond = (Number(values.mbit) * 1e6) / 8;
 const dir = tempDir();
-
-function erode(mask, width, height, margin) {
-  const out = new Uint8Array(mask.length);
-  for (let y = margin; y < height - margin; y++) {
-    for (let x = margin; x < width - margin; x++) {
-      let all = 1;
-      for (let dy = -margin; dy <= margin && all; dy++) for (let dx = -margin; dx <= margin; dx++) if (!mask[(y + dy) * width + x + dx]) { all = 0; break; }
-      out[y * width + x] = all;
-    }
-  }
-  return out;
-}
 
 const held = async (browser, srv, gate, file) => {
   const { page } = await openPage(browser, srv.base);
@@ -65,11 +53,9 @@ for (const name of values.models.split(',')) {
   try {
     const shots = await held(browser, srv, gate, file);
     const ref = shots[shots.length - 1].img;
-    const mask = erode(foregroundMask(ref), ref.width, ref.height, 2);
+    const mask = innerMask(ref, 2);
     for (const { f, stats, img } of shots) {
-      const fg = foregroundMask(img);
-      let holes = 0;
-      for (let i = 0; i < mask.length; i++) if (mask[i] && !fg[i]) holes++;
+      const holes = holesIn(img, mask);
       const e = pixelError(img, ref, BACKGROUND);
       rows.push([name, `${(100 * f).toFixed(0)}%`, stats.lod?.bytesLoaded ?? 0, Number.isFinite(e.psnr) ? e.psnr.toFixed(2) : 'ref', holes, stats.lod?.drawn ?? 0, (stats.lod?.levels ?? []).join(',')]);
     }

@@ -127,6 +127,27 @@ export function foregroundMask(img) {
   return mask;
 }
 
+/** Pixels of img's foreground at least `margin` pixels inside it (1, else 0): where a frame must draw. */
+export function innerMask(img, margin) {
+  const { width, height } = img, fg = foregroundMask(img), out = new Uint8Array(width * height);
+  for (let y = margin; y < height - margin; y++) {
+    for (let x = margin; x < width - margin; x++) {
+      let all = 1;
+      for (let dy = -margin; dy <= margin && all; dy++) for (let dx = -margin; dx <= margin; dx++) if (!fg[(y + dy) * width + x + dx]) { all = 0; break; }
+      out[y * width + x] = all;
+    }
+  }
+  return out;
+}
+
+/** Holes: pixels of `mask` (innerMask of the complete frame) that img leaves background. */
+export function holesIn(img, mask) {
+  const fg = foregroundMask(img);
+  let n = 0;
+  for (let i = 0; i < mask.length; i++) if (mask[i] && !fg[i]) n++;
+  return n;
+}
+
 /** Pixels not the app's background colour. */
 export function foreground(img) {
   return foregroundMask(img).reduce((s, x) => s + x, 0);

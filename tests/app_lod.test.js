@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { readFileSync } from 'node:fs';
-import { appFixture, foregroundMask, models, openPage, saveShot, snapshot, waitLoaded } from './app_helpers.js';
+import { appFixture, foreground, holesIn, innerMask, models, openPage, saveShot, snapshot, waitLoaded } from './app_helpers.js';
 import { run, tempDir } from './cli_helpers.js';
 import { decodeHierarchy } from '../format/dp_hierarchy_decoder.js';
 
@@ -17,29 +17,6 @@ const { header } = decodeHierarchy(file);
 const PER_SECOND = Math.ceil(file.length / 12); // about 12 s for the whole file
 
 const f = appFixture({ slow: { '/public/scenes/teapot.dp': { perSecond: PER_SECOND, body: file } } });
-
-// The finished frame's foreground, eroded by `margin` pixels: where every frame must draw.
-function inner(img, margin) {
-  const { width, height } = img;
-  const fg = foregroundMask(img);
-  const out = new Uint8Array(width * height);
-  for (let y = margin; y < height - margin; y++) {
-    for (let x = margin; x < width - margin; x++) {
-      let all = 1;
-      for (let dy = -margin; dy <= margin && all; dy++) for (let dx = -margin; dx <= margin; dx++) if (!fg[(y + dy) * width + x + dx]) { all = 0; break; }
-      out[y * width + x] = all;
-    }
-  }
-  return out;
-}
-
-// Pixels of `mask` that img leaves background.
-function holes(img, mask) {
-  const fg = foregroundMask(img);
-  let n = 0;
-  for (let i = 0; i < mask.length; i++) if (mask[i] && !fg[i]) n++;
-  return n;
-}
 
 test('a slow version-2 download: the whole model early, no hole at any sampled moment', async () => {
   const { page, errors } = await openPage(f.browser, null);
@@ -58,7 +35,7 @@ test('a slow version-2 download: the whole model early, no hole at any sampled m
   assert.deepEqual(errors, []);
   assert.equal(done.lod.nodesLoaded, header.nodes.length);
   assert.deepEqual(done.lod.levels, [0]);
-  const mask = inner(final, 2);
+  const mask = innerMask(final, 2);
   const area = mask.reduce((s, x) => s + x, 0);
   assert.ok(area > 5000, `the finished model covers ${area} pixels`);
   const early = samples.filter((s) => s.stats.lod.bytesLoaded < 0.5 * file.length);
@@ -66,7 +43,7 @@ test('a slow version-2 download: the whole model early, no hole at any sampled m
   assert.deepEqual(samples[0].stats.lod.levels, [2], 'the first frame is the coarsest level');
   assert.ok(early.length >= 2, `${early.length} samples before half the bytes`);
   for (const [k, s] of samples.entries()) {
-    const h = holes(s.img, mask);
+    const h = holesIn(s.img, mask);
     saveShot(`lod_${k}`, s.img);
     assert.equal(h, 0, `${h} holes after ${s.stats.lod.bytesLoaded} of ${file.length} bytes (levels ${s.stats.lod.levels})`);
   }
@@ -147,6 +124,6 @@ test('a range the server cannot satisfy: an error, and the coarse level stays on
   assert.deepEqual(s.lod.levels, [2]);
   assert.ok(s.lod.drawn > 0);
   const img = await snapshot(page);
-  assert.ok(foregroundMask(img).reduce((a, x) => a + x, 0) > 5000, 'the coarse model is drawn');
+  assert.ok(foreground(img) > 5000, 'the coarse model is drawn');
   await page.close();
 });
