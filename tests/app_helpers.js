@@ -26,7 +26,9 @@ export { BACKGROUND };
 /**
  * Starts the app server on a store of its own. Returns { base, close }.
  * slow: { '/url/path': bytesPerSecond } sends those files in pieces over time, so that
- * a download lasts long enough to watch what the page does meanwhile.
+ * a download lasts long enough to watch what the page does meanwhile; { '/url/path':
+ * { perSecond, body, allowed } } sends `body` (bytes) in place of the file, and never more
+ * than allowed() bytes of it where that is given (a download held at a chosen point).
  */
 export async function startServer({ slow = {} } = {}) {
   const dir = mkdtempSync(path.join(os.tmpdir(), 'diffpoints-app-test-'));
@@ -34,15 +36,17 @@ export async function startServer({ slow = {} } = {}) {
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://x');
     if (slow[url.pathname] && req.method === 'GET') {
-      const file = path.join(root, url.pathname);
-      const body = readFileSync(file);
-      const piece = 16384, perSecond = slow[url.pathname];
+      const given = slow[url.pathname];
+      const body = given.body ?? readFileSync(path.join(root, url.pathname));
+      const piece = 16384, perSecond = given.perSecond ?? given;
       res.writeHead(200, { 'Content-Type': 'application/octet-stream', 'Content-Length': body.length, 'Cache-Control': 'no-store' });
       let at = 0;
       const tick = () => {
         if (res.destroyed) return;
-        res.write(body.subarray(at, Math.min(body.length, at + piece)));
-        at += piece;
+        const end = Math.min(body.length, at + piece, given.allowed?.() ?? Infinity);
+        if (end === at) return void setTimeout(tick, 20);
+        res.write(body.subarray(at, end));
+        at = end;
         if (at >= body.length) res.end();
         else setTimeout(tick, (1000 * piece) / perSecond);
       };
@@ -114,13 +118,39 @@ export async function snapshot(page) {
   return PNG.sync.read(Buffer.from(url.split(',')[1], 'base64'));
 }
 
+/** 1 for each pixel not the app's background colour, else 0. */
+export function foregroundMask(img) {
+  const mask = new Uint8Array(img.data.length / 4);
+  for (let i = 0; i < img.data.length; i += 4) {
+    if (Math.abs(img.data[i] - BACKGROUND[0]) + Math.abs(img.data[i + 1] - BACKGROUND[1]) + Math.abs(img.data[i + 2] - BACKGROUND[2]) > 6) mask[i / 4] = 1;
+  }
+  return mask;
+}
+
+/** Pixels of img's foreground at least `margin` pixels inside it (1, else 0): where a frame must draw. */
+export function innerMask(img, margin) {
+  const { width, height } = img, fg = foregroundMask(img), out = new Uint8Array(width * height);
+  for (let y = margin; y < height - margin; y++) {
+    for (let x = margin; x < width - margin; x++) {
+      let all = 1;
+      for (let dy = -margin; dy <= margin && all; dy++) for (let dx = -margin; dx <= margin; dx++) if (!fg[(y + dy) * width + x + dx]) { all = 0; break; }
+      out[y * width + x] = all;
+    }
+  }
+  return out;
+}
+
+/** Holes: pixels of `mask` (innerMask of the complete frame) that img leaves background. */
+export function holesIn(img, mask) {
+  const fg = foregroundMask(img);
+  let n = 0;
+  for (let i = 0; i < mask.length; i++) if (mask[i] && !fg[i]) n++;
+  return n;
+}
+
 /** Pixels not the app's background colour. */
 export function foreground(img) {
-  let n = 0;
-  for (let i = 0; i < img.data.length; i += 4) {
-    if (Math.abs(img.data[i] - BACKGROUND[0]) + Math.abs(img.data[i + 1] - BACKGROUND[1]) + Math.abs(img.data[i + 2] - BACKGROUND[2]) > 6) n++;
-  }
-  return n;
+  return foregroundMask(img).reduce((s, x) => s + x, 0);
 }
 
 /** Mean absolute difference per channel (0..255) of two images of one size. */

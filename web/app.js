@@ -11,6 +11,8 @@ import { Viewer } from './app/viewer.js';
 import { BASELINES, MODE_LABELS } from './app/mode_labels.js';
 import { MODES } from './render/render_modes.js';
 import { streamDP, fetchReader, memoryReader, StreamCancelled } from './app/scene_stream.js';
+import { lodStatsLine } from './lod/lod_stats.js';
+import { NodeFetcher } from './lod/node_fetcher.js';
 import { readInput, ACCEPT } from './app/file_open.js';
 import { createPanel } from './app/panel.js';
 import { uploadScene, uploadThumbnail, shareLink } from './app/share.js';
@@ -60,6 +62,7 @@ function renderStats() {
     if (hook.streaming) lines.push(`streaming ${fmt(s.dps)} / ${fmt(total)} DPs · ${fmtBytes(bytes)} / ${fmtBytes(totalBytes)}`);
     else lines.push(`${fmt(s.dps)} DPs · ${fmtBytes(totalBytes)} · ${s.dps ? ((totalBytes ?? bytes) / s.dps).toFixed(2) : '–'} bytes/DP`);
   }
+  if (s.lod) lines.push(lodStatsLine(s.lod));
   for (const p of s.panes) {
     const label = MODE_LABELS[p.mode] ?? p.mode;
     lines.push(`${label}: ${p.primitives ? `${fmt(p.primitives)} ${p.unit}` : 'nothing drawn'}`);
@@ -110,6 +113,14 @@ async function loadDP(reader, meta) {
           await viewer.drawNow();
         }
       },
+      onNodes: async (nodes, p) => {
+        viewer.appendNodes(nodes);
+        hook.bytes = p.bytes;
+        if (!load.firstDrawn) {
+          load.firstDrawn = true;
+          await viewer.drawNow();
+        }
+      },
       onProgress: (p) => showLoadProgress(p, meta),
     });
   } catch (e) {
@@ -156,6 +167,8 @@ function openScene(header, reader, meta, load) {
     up: vs.up ?? fileUp ?? 'y', doubleSided: vs.doubleSided ?? header.source === 'parametric',
     camera: vs.camera, lights: vs.lights, shininess: vs.shininess, ambient: vs.ambient,
   });
+  // a version-2 scene on a server: the nodes the view wants come by Range, out of file order
+  if (load.scene.lod && meta.rangeUrl) load.scene.lod.fetcher = rangeFetcher(meta.rangeUrl, load.scene, meta.name);
   // the view the scene opened with, while the shape decides the up axis
   load.firstView = !meta.keepView && hook.upChoice === 'default' ? { camera: viewer.getCameraState(), lights: !vs.lights } : null;
   setSceneName(meta.name);
@@ -216,10 +229,20 @@ function loadFinished(result, meta, load) {
   updateButtons();
   updateBuildable();
   const h = result.header;
-  const done = meta.doneMessage ?? `${meta.name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  let done = meta.doneMessage ?? `${meta.name}: ${fmt(h.dpCount)} differential points, ${fmtBytes(result.bytes.length)} (${(result.bytes.length / Math.max(1, h.dpCount)).toFixed(2)} bytes/DP)`;
+  // a version-2 file cut short or corrupt opens up to its last valid node, and says so
+  if (result.incomplete) done = `${meta.name}: the file is incomplete, coarser levels stand in: ${result.incomplete}`;
   // what the link got wrong stays in view after the scene it opened has loaded
-  showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote);
+  showMessage(meta.linkNote ? `${done}; ${meta.linkNote}` : done, !!meta.linkNote || !!result.incomplete);
   renderStats();
+}
+
+// Fetches the nodes a version-2 scene's view wants by HTTP Range (web/lod/node_fetcher.js).
+function rangeFetcher(url, scene, name) {
+  return new NodeFetcher(url, scene.header, (i) => scene.lod.present[i], {
+    onNodes: (nodes) => { if (viewer.scene === scene) viewer.appendNodes(nodes); },
+    onError: (m) => { if (viewer.scene === scene) showMessage(`${name}: ${m}`, true); },
+  });
 }
 
 // Neither the link nor the file said which way is up: the shape decides (up_axis.js),
@@ -357,7 +380,7 @@ function viewState() {
   return {
     mode: viewer.mode, split: viewer.split, baseline: viewer.baseline, up: viewer.up, doubleSided: viewer.doubleSided,
     camera: viewer.getCameraState(), lights: viewer.lights, shininess: viewer.shininess, ambient: viewer.ambient,
-    material: viewer.material,
+    material: viewer.material, budget: viewer.budget,
   };
 }
 
@@ -524,6 +547,7 @@ if (!viewer.ok) {
   try {
     if (vs.mode) viewer.setMode(vs.mode);
     if (vs.split) viewer.setSplit(true, vs.baseline);
+    if (vs.budget) viewer.setBudget(vs.budget);
   } catch (e) {
     showMessage(e.message, true);
   }
@@ -537,7 +561,7 @@ if (!viewer.ok) {
     showViewportMessage('this link names no valid scene (?scene=<id>)', true);
     showMessage(['bad ?scene= parameter', linkNote].filter(Boolean).join('; '), true);
   } else if (id) {
-    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id, linkNote });
+    streamURL(sceneUrl(id), { name: `scene-${id.slice(0, 12)}.dp`, viewState: vs, sharedId: id, linkNote, rangeUrl: sceneUrl(id) });
   } else {
     const src = DEFAULT_SCENE.source;
     // the scene's source model, read by the core when the reference view is first shown

@@ -46,7 +46,7 @@ export async function buildDrawable(sc, mode, target, ctx) {
       mode, mesh, rig, normalMaps: ctx.normalMaps, doubleSided, debug, width: target.width, height: target.height,
       bbox: [sc.header.bboxMin, sc.header.bboxMax],
     });
-    return { draw: (r, c) => dr.draw(r, c), dispose: () => dr.dispose?.(), primitives: () => mesh.count, unit: 'DPs' };
+    return { draw: (r, c) => dr.draw(r, c), dispose: () => dr.dispose?.(), primitives: () => mesh.drawnCount, unit: 'DPs' };
   }
   if (SPLAT_MODES.includes(mode)) {
     if (!sc.complete) return { note: `${modeLabel(mode)}: waits for the whole scene…` };

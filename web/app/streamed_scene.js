@@ -1,10 +1,12 @@
 // A scene as it streams in: its .dp header first, then chunk after chunk appended to the
 // GPU's DP data (DPMesh) in the colours the app's material says, and once the last chunk is
 // in, every DP joined in one set of arrays for what needs them all (the splat radii, the
-// reference's colours, the up axis, the debug views' ranges).
+// reference's colours, the up axis, the debug views' ranges). A version-2 file's scene
+// grows node by node instead and draws the cut its view asks for (web/lod/lod_scene.js).
 import { concatChunks } from '../../format/dp_records.js';
 import { DPMesh } from '../render/dp_mesh.js';
 import { boundsSphere } from '../render/view.js';
+import { LodScene } from '../lod/lod_scene.js';
 
 /** The DPs in the material's colours where it overrides the file's, else as they are. */
 function recolor(dps, material) {
@@ -23,7 +25,7 @@ let scenes = 0, meshes = 0; // ids: a drawable made for one scene or mesh is nev
 
 export class StreamedScene {
   /** reference: async () => mesh for the reference mode, or null */
-  constructor(header, { name = 'scene', reference = null } = {}) {
+  constructor(header, { name = 'scene', reference = null, budget = Infinity } = {}) {
     const { center, radius } = boundsSphere(header.bboxMin, header.bboxMax);
     Object.assign(this, {
       id: ++scenes, header, name,
@@ -31,6 +33,13 @@ export class StreamedScene {
       chunks: [], loaded: 0, dps: null, effective: null, complete: false,
       center, radius, reference, referenceMesh: null, radii: null,
     });
+    this.lod = header.version === 2 ? new LodScene(header, this.mesh, { budget }) : null;
+  }
+
+  /** Nodes of a version-2 file (format/dp_hierarchy_decoder.js: { index, node, dps }). */
+  appendNodes(nodes, material) {
+    this.lod.add(nodes, (dps) => recolor(dps, material));
+    this.loaded = this.mesh.count;
   }
 
   append(chunks, material) {
@@ -44,7 +53,8 @@ export class StreamedScene {
   /** All chunks are in (or no more will come). */
   end() {
     if (this.complete) return;
-    this.dps = concatChunks(this.chunks);
+    if (this.lod) this.lod.ended = true;
+    this.dps = this.lod ? this.lod.cutDps() : concatChunks(this.chunks);
     this.chunks = [];
     this.complete = true;
   }
@@ -53,7 +63,8 @@ export class StreamedScene {
   recolor(material) {
     const old = this.mesh;
     this.mesh = new DPMesh(this.header.dpCount);
-    if (this.complete) this.mesh.append(recolor(this.dps, material));
+    if (this.lod) this.lod.remesh(this.mesh, (dps) => recolor(dps, material));
+    else if (this.complete) this.mesh.append(recolor(this.dps, material));
     else for (const c of this.chunks) this.mesh.append(recolor(c, material));
     this.meshId = ++meshes;
     this.effective = null;
@@ -80,6 +91,7 @@ export class StreamedScene {
   }
 
   dispose() {
+    this.lod?.fetcher?.stop();
     this.mesh.dispose();
   }
 }

@@ -263,7 +263,7 @@ export class Viewer {
    */
   beginScene(header, opts = {}) {
     this.disposeScene();
-    this.scene = new StreamedScene(header, { name: opts.name, reference: opts.reference ?? null });
+    this.scene = new StreamedScene(header, { name: opts.name, reference: opts.reference ?? null, budget: this.budget ?? Infinity });
     if (!opts.keepView) {
       if (opts.up) this.orbit.setUp(opts.up);
       if (opts.doubleSided !== undefined) this.doubleSided = !!opts.doubleSided;
@@ -278,6 +278,20 @@ export class Viewer {
   appendChunks(chunks) {
     if (!this.scene) return;
     this.scene.append(chunks, this.material);
+    this.requestDraw();
+  }
+
+  /** Nodes of a version-2 scene: drawn as its cut allows (web/lod/lod_scene.js). */
+  appendNodes(nodes) {
+    if (!this.scene?.lod) return;
+    this.scene.appendNodes(nodes, this.material);
+    this.requestDraw();
+  }
+
+  /** Caps the DPs a version-2 scene draws (web/lod/view_cut.js); Infinity for no cap. */
+  setBudget(budget) {
+    this.budget = budget;
+    if (this.scene?.lod) this.scene.lod.budget = budget;
     this.requestDraw();
   }
 
@@ -349,6 +363,7 @@ export class Viewer {
   _draw() {
     const sc = this.scene;
     clipPlanes(this.camera, sc);
+    sc?.lod?.update(this.camera, this._pane('main').height);
     const fences = [];
     const drawn = [];
     for (const p of this._visiblePanes()) {
@@ -383,6 +398,7 @@ export class Viewer {
     return {
       mode: this.mode, split: this.split, baseline: this.baseline,
       dps: sc ? sc.loaded : 0, dpCount: sc ? sc.header.dpCount : 0, complete: sc ? sc.complete : false,
+      lod: sc?.lod ? sc.lod.stats() : null,
       panes: this.lastFrame?.drawn ?? [], frameMs: this.loop.ms, draws: this.loop.draws, difference: this.difference?.last ?? null,
     };
   }
