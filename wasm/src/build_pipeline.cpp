@@ -12,6 +12,7 @@
 #include "patch_readers.h"
 #include "rectangle_size.h"
 #include "simplify.h"
+#include "tile_pool.h"
 
 namespace dp {
 
@@ -53,6 +54,10 @@ void check_options(const BuildOptions& o, const std::string& name) {
     throw InputError(name + ": levels must be in [1, 16], got " + std::to_string(o.levels));
   if (o.levels > 1 && (!o.simplify || o.fit))
     throw InputError(name + ": a hierarchy (levels > 1) is built by simplification, without fit");
+  if (!std::isfinite(o.tile_size))
+    throw InputError(name + ": the tile size must be a finite number");
+  if (o.workers < 0 || o.workers > 256)
+    throw InputError(name + ": workers must be in [0, 256], got " + std::to_string(o.workers));
 }
 
 // §IV-C: prunes the DPs their neighbours already cover; `kept` is ascending.
@@ -77,21 +82,33 @@ void fit_and_drop(BuildResult& r, const std::vector<OrientedPoint>& pieces,
 }
 
 // Hierarchical builds size the samples for the first step of the hierarchy, a few sample
-// spacings wide (dp_hierarchy.h); flat builds at delta.
-double first_step_delta(const BuildOptions& o, const std::vector<Vec3>& points, BuildResult& r) {
+// spacings wide (dp_hierarchy.h), and cut it into tiles of about kTileSamples samples (or as
+// asked); flat builds at delta.
+double first_step_delta(const BuildOptions& o, const std::vector<Vec3>& points, BuildResult& r,
+                        TileOptions& tiles) {
   if (o.levels <= 1) return r.delta;
-  r.start_doublings = start_doublings(r.delta, median_spacing(points));
-  return std::ldexp(r.delta, -r.start_doublings);
+  const double spacing = median_spacing(points);
+  r.start_doublings = start_doublings(r.delta, spacing);
+  const double delta_0 = std::ldexp(r.delta, -r.start_doublings);
+  tiles.size = o.tile_size > 0.0 ? o.tile_size : auto_tile_size(spacing > 0.0 ? spacing : delta_0, tile_ring(delta_0));
+  tiles.workers = resolve_workers(o.workers);
+  return delta_0;
 }
 
 // The hierarchy from the sized samples in r.dps; its finest level becomes r.dps. Each step's
 // time is a stage of its own, "simplify_step_<j>" (step j at delta_0 · 2^j).
-void simplify_hierarchy(BuildResult& r, const BuildOptions& o,
-                        const std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>&)>& first_step,
-                        const ProgressFn& progress) {
-  const LevelProgress step_progress = [&](size_t step, size_t steps) { if (progress) progress("simplify", step, steps); };
+void simplify_hierarchy(BuildResult& r, const BuildOptions& o, const TileSimplify& first_step,
+                        const TileOptions& tiles, const CheckSamples& checks, const ProgressFn& progress) {
+  std::vector<std::string> names;
+  const LevelProgress step_progress = [&](size_t step, size_t steps, size_t done, size_t n) {
+    if (!progress) return;
+    while (names.size() <= step) names.push_back("simplify_step_" + std::to_string(names.size()));
+    progress(names[step].c_str(), done, n);
+    if (done == n) progress("simplify", step + 1, steps);
+  };
+  r.workers = tiles.workers;
   r.levels = build_hierarchy(std::move(r.dps), r.eps, r.delta, r.start_doublings, o.levels, first_step,
-                             kSimplifyShrink, step_progress, &r.steps);
+                             kSimplifyShrink, tiles, checks, step_progress, &r.steps);
   r.dps = r.levels[0].dps;
   for (size_t j = 0; j < r.steps.size(); ++j)
     r.timings_ms.push_back({"simplify_step_" + std::to_string(j), r.steps[j].ms});
@@ -138,7 +155,8 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
   for (size_t i = 0; i < samples.size(); ++i) points[i] = samples[i].x;
   bounding_box(points, r.bbox_min, r.bbox_max);
   r.delta = resolve_delta(o, r.bbox_min, r.bbox_max, name);
-  const double sizing_delta = first_step_delta(o, points, r);
+  TileOptions tiles;
+  const double sizing_delta = first_step_delta(o, points, r, tiles);
   r.dps.resize(samples.size());
   for (size_t i = 0; i < samples.size(); ++i) {
     DifferentialPoint& d = r.dps[i];
@@ -152,8 +170,9 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
   clock.lap("sizing");
   if (progress) progress("sizing", samples.size(), samples.size());
   if (o.simplify && o.levels > 1) {
-    simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps) {
-      return simplify_parametric(dps, o.grid, o.neighbour_ring, kSimplifyShrink); }, progress);
+    simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>&) {
+      return simplify_parametric(dps, o.grid, o.neighbour_ring, kSimplifyShrink); }, tiles,
+      [&](const SampleFilter& keep) { return dense_patch_samples(patches, 3 * o.grid, keep); }, progress);
     clock.lap("simplify");
   } else if (o.simplify) {
     keep_only(r.dps, simplify_parametric(r.dps, o.grid, o.neighbour_ring, kSimplifyShrink,
@@ -184,44 +203,48 @@ void build_mesh(ReadMesh&& read, const std::string& name, const BuildOptions& o,
   clock.lap("parse");
   if (progress) progress("parse", 1, 1);
 
-  const std::vector<PrincipalFrame> frames = o.curvature == CurvatureEstimator::Taubin
-                                                 ? taubin_curvature(mesh)
-                                                 : quadric_curvature(mesh);
-  clock.lap("curvature");
-  if (progress) progress("curvature", mesh.n_vertices(), mesh.n_vertices());
+  TileOptions tiles;
+  {  // The frames and points live as long as sizing needs them, not through simplification.
+    const std::vector<PrincipalFrame> frames = o.curvature == CurvatureEstimator::Taubin
+                                                   ? taubin_curvature(mesh)
+                                                   : quadric_curvature(mesh);
+    clock.lap("curvature");
+    if (progress) progress("curvature", mesh.n_vertices(), mesh.n_vertices());
 
-  std::vector<Vec3> points(mesh.n_vertices());
-  for (auto vh : mesh.vertices()) {
-    const auto& p = mesh.point(vh);
-    points[vh.idx()] = {p[0], p[1], p[2]};
-  }
-  bounding_box(points, r.bbox_min, r.bbox_max);
-  r.delta = resolve_delta(o, r.bbox_min, r.bbox_max, name);
-  const double sizing_delta = first_step_delta(o, points, r);
-  const bool colours = mesh.has_vertex_colors();
-  r.dps.resize(mesh.n_vertices());
-  for (auto vh : mesh.vertices()) {
-    DifferentialPoint& d = r.dps[vh.idx()];
-    d.x = points[vh.idx()];
-    d.frame = frames[vh.idx()];
-    d.src = {-1, vh.idx(), 0};
-    const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, sizing_delta);
-    const Eigen::Vector2d edges = vertex_cell_extents(mesh, vh, d.frame);
-    // §IV-B: the smallest rectangle holding both; the file stores it where it grew.
-    d.a = std::max(bound[0], edges[0]);
-    d.b = std::max(bound[1], edges[1]);
-    d.explicit_size = edges[0] > bound[0] || edges[1] > bound[1];
-    if (colours) {
-      const auto c = mesh.color(vh);
-      d.material.diffuse = {c[0], c[1], c[2]};
+    std::vector<Vec3> points(mesh.n_vertices());
+    for (auto vh : mesh.vertices()) {
+      const auto& p = mesh.point(vh);
+      points[vh.idx()] = {p[0], p[1], p[2]};
+    }
+    bounding_box(points, r.bbox_min, r.bbox_max);
+    r.delta = resolve_delta(o, r.bbox_min, r.bbox_max, name);
+    const double sizing_delta = first_step_delta(o, points, r, tiles);
+    const bool colours = mesh.has_vertex_colors();
+    r.dps.resize(mesh.n_vertices());
+    for (auto vh : mesh.vertices()) {
+      DifferentialPoint& d = r.dps[vh.idx()];
+      d.x = points[vh.idx()];
+      d.frame = frames[vh.idx()];
+      d.src = {-1, vh.idx(), 0};
+      const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, sizing_delta);
+      const Eigen::Vector2d edges = vertex_cell_extents(mesh, vh, d.frame);
+      // §IV-B: the smallest rectangle holding both; the file stores it where it grew.
+      d.a = std::max(bound[0], edges[0]);
+      d.b = std::max(bound[1], edges[1]);
+      d.explicit_size = edges[0] > bound[0] || edges[1] > bound[1];
+      if (colours) {
+        const auto c = mesh.color(vh);
+        d.material.diffuse = {c[0], c[1], c[2]};
+      }
     }
   }
   clock.lap("sizing");
   if (progress) progress("sizing", r.dps.size(), r.dps.size());
   r.samples = r.dps.size();
   if (o.simplify && o.levels > 1) {
-    simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps) {
-      return simplify_mesh(dps, mesh, kSimplifyShrink); }, progress);
+    simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& ids) {
+      return simplify_mesh(dps, ids, mesh, kSimplifyShrink); }, tiles,
+      [&](const SampleFilter& keep) { return dense_mesh_samples(mesh, SampleSide::kUnfolded, keep); }, progress);
     clock.lap("simplify");
   } else if (o.simplify) {
     keep_only(r.dps, simplify_mesh(r.dps, mesh, kSimplifyShrink, simplify_progress(progress)));

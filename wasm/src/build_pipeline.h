@@ -28,6 +28,8 @@ struct BuildOptions {
   bool fit = false;               // fit_extents after simplification
   bool reference = false;         // also return the reference geometry (reference_geometry.h)
   int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels
+  double tile_size = 0.0;         // hierarchies: the first step's tile side (dp_tiles.h); <= 0: auto_tile_size
+  int workers = 0;                // hierarchies: threads building tiles; 0: the hardware's (resolve_workers)
 };
 
 struct StageTiming {
@@ -54,10 +56,12 @@ struct BuildResult {
   std::vector<DpLevel> levels;
   int start_doublings = 0;
   std::vector<HierarchyStep> steps;
+  int workers = 1;            // threads that built the tiles
 };
 
 // stage is one of "parse", "curvature", "sizing", "simplify", "fit", "encode"; hierarchical
-// builds report "simplify" per step of the hierarchy (done steps of total).
+// builds report "simplify" per step of the hierarchy (done steps of total) and, within step j,
+// "simplify_step_<j>" per tile (done tiles of total).
 using ProgressFn = std::function<void(const char* stage, size_t done, size_t total)>;
 
 // Throws InputError for unreadable input or out-of-range options.

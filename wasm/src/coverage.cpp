@@ -83,9 +83,9 @@ std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
 }
 
 std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& patches,
-                                               int per_side) {
+                                               int per_side, const SampleFilter& keep) {
   std::vector<OrientedPoint> out;
-  out.reserve(patches.size() * size_t(per_side) * size_t(per_side));
+  if (!keep) out.reserve(patches.size() * size_t(per_side) * size_t(per_side));
   for (const NurbsSurface& s : patches) {
     const double du = (s.u1 - s.u0) / per_side, dv = (s.v1 - s.v0) / per_side;
     for (int j = 0; j < per_side; ++j) {
@@ -97,7 +97,7 @@ std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& 
         // Parallel or vanishing derivatives: no tangent plane to orient by.
         if (!(n.norm() > 1e-12 * d.Su.norm() * d.Sv.norm())) continue;
         const double r = 0.5 * (d.Su.norm() * du + d.Sv.norm() * dv);
-        out.push_back({d.S, n.normalized(), r});
+        if (!keep || keep(d.S)) out.push_back({d.S, n.normalized(), r});
       }
     }
   }
@@ -127,9 +127,9 @@ std::vector<OrientedPoint> mesh_pieces(const TriMesh& mesh, int k) {
   return out;
 }
 
-std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side) {
+std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side, const SampleFilter& keep) {
   std::vector<OrientedPoint> out;
-  out.reserve(4 * mesh.n_faces());
+  if (!keep) out.reserve(4 * mesh.n_faces());
   for (auto fh : mesh.faces()) {
     const std::array<Vec3, 3> c = face_corners(mesh, fh);
     const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
@@ -146,6 +146,7 @@ std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide si
     // The sample at barycentric weights w.
     auto sample = [&](const Vec3& w) {
       const Vec3 x = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
+      if (keep && !keep(x)) return;
       const Vec3 shading = w[0] * vertex_n[0] + w[1] * vertex_n[1] + w[2] * vertex_n[2];
       out.push_back({x, folded && shading.norm() > 0.0 ? Vec3(shading.normalized()) : unit});
     };

@@ -1,5 +1,6 @@
 // Hole-freeness without rendering: which true surface samples no DP rectangle covers.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "differential_point.h"
@@ -28,6 +29,9 @@ bool covers(const DifferentialPoint& p, const OrientedPoint& y, double depth = k
 // The squared distance from a DP centre beyond which no DP of `dps` covers a sample.
 double cover_radius_sq(const std::vector<DifferentialPoint>& dps, double depth = kCoverageDepth);
 
+// Which samples to make (by position): all where empty (a tile's borders, tiled_step.h).
+using SampleFilter = std::function<bool(const Vec3&)>;
+
 std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
                                       const std::vector<OrientedPoint>& samples,
                                       double depth = kCoverageDepth);
@@ -36,9 +40,9 @@ std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
 // (likewise v), so they fall between the grid samples of a build; exact points, normals
 // Su × Sv normalised as sample_patches orients them, and r a first-order bound on the
 // distance to the cell's corners, ½·(|Su|·Δu + |Sv|·Δv), however skewed the cell.
-// Degenerate points are skipped.
+// Degenerate points are skipped, and those `keep` refuses.
 std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& patches,
-                                               int per_side);
+                                               int per_side, const SampleFilter& keep = {});
 
 // Which way a mesh sample faces. kWinding: its triangle's normal from the winding.
 // kUnfolded: the same, except on a triangle folded back against its own vertices (its
@@ -50,8 +54,9 @@ std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& 
 enum class SampleSide { kWinding, kUnfolded };
 
 // Per triangle: the centroid and the three points halfway from it to the edge midpoints.
-// Zero-area triangles are skipped. Reads the mesh's vertex normals.
-std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side = SampleSide::kUnfolded);
+// Zero-area triangles are skipped, and samples `keep` refuses. Reads the mesh's vertex normals.
+std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side = SampleSide::kUnfolded,
+                                              const SampleFilter& keep = {});
 
 // Each triangle cut into k² triangles on its barycentric grid; per small triangle its
 // centroid, the triangle's normal, and r the distance to its farthest corner (fit_extents'

@@ -32,12 +32,24 @@ double median(std::vector<double> xs) {
   return xs[xs.size() / 2];
 }
 
+// Two of the largest reaches hypot(a, b) an error-bound rectangle has (a, b <= delta).
+constexpr double kRingReaches = 2.0;
+
 // The DPs at `kept` (ascending).
 std::vector<DifferentialPoint> subset(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& kept) {
   std::vector<DifferentialPoint> out;
   out.reserve(kept.size());
   for (uint32_t k : kept) out.push_back(dps[k]);
   return out;
+}
+
+void bounding_box(const std::vector<DifferentialPoint>& dps, Vec3& lo, Vec3& hi) {
+  lo = Vec3::Constant(INFINITY);
+  hi = Vec3::Constant(-INFINITY);
+  for (const DifferentialPoint& d : dps) {
+    lo = lo.cwiseMin(d.x);
+    hi = hi.cwiseMax(d.x);
+  }
 }
 
 }  // namespace
@@ -97,28 +109,36 @@ std::vector<uint32_t> simplify_level(const std::vector<DifferentialPoint>& dps, 
   return simplify(small, overlap_neighbours(small));
 }
 
+double tile_ring(double delta) { return kRingReaches * std::sqrt(2.0) * delta; }
+
 std::vector<DpLevel> build_hierarchy(
     std::vector<DifferentialPoint> dps, double eps, double delta, int start, int levels,
-    const std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>&)>& first_step,
-    double shrink, const LevelProgress& progress, std::vector<HierarchyStep>* steps) {
+    const TileSimplify& first_step, double shrink, const TileOptions& tiles, const CheckSamples& checks,
+    const LevelProgress& progress, std::vector<HierarchyStep>* steps) {
   using Clock = std::chrono::steady_clock;
+  const TileSimplify later_step = [shrink](const std::vector<DifferentialPoint>& part, const std::vector<uint32_t>&) {
+    return simplify_level(part, shrink);
+  };
   std::vector<DpLevel> out;
   const size_t total = size_t(start) + size_t(levels);
   for (size_t step = 0; step < total; ++step) {
     const auto t0 = Clock::now();
     DpLevel level;
     level.delta = std::ldexp(delta, int(step) - start);
-    if (step == 0) {
-      level.dps = subset(dps, first_step(dps));
-    } else {
-      grow_rectangles(dps, eps, level.delta);
-      level.dps = subset(dps, simplify_level(dps, shrink));
-    }
+    if (step > 0) grow_rectangles(dps, eps, level.delta);
+    HierarchyStep facts;
+    facts.delta = level.delta;
+    facts.tile_size = tiles.size > 0.0 ? std::ldexp(tiles.size, int(step)) : 0.0;
+    Vec3 lo, hi;
+    bounding_box(dps, lo, hi);
+    const TileGrid grid = tile_grid(lo, hi, facts.tile_size);
+    const auto tile_progress = [&](size_t done, size_t n) { if (progress) progress(step, total, done, n); };
+    level.dps = subset(dps, tiled_step(dps, grid, tile_ring(level.delta), step == 0 ? first_step : later_step,
+                                       checks, tiles.workers, tile_progress, &facts.tiles));
     dps = level.dps;
-    if (steps)
-      steps->push_back({level.delta, level.dps.size(),
-                        std::chrono::duration<double, std::milli>(Clock::now() - t0).count()});
-    if (progress) progress(step + 1, total);
+    facts.dps = level.dps.size();
+    facts.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (steps) steps->push_back(facts);
     if (step >= size_t(start)) out.push_back(std::move(level));
   }
   return out;

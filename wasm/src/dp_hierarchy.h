@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "differential_point.h"
+#include "tiled_step.h"
 
 namespace dp {
 
@@ -38,25 +39,40 @@ void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double del
 // `shrink` for it, the initial N(p) from overlap_neighbours. Returns the kept indices, ascending.
 std::vector<uint32_t> simplify_level(const std::vector<DifferentialPoint>& dps, double shrink);
 
-// One step of the build: its delta, the DPs it kept and its time.
+// One step of the build: its delta, the DPs it kept, its time and its tiles.
 struct HierarchyStep {
   double delta = 0.0;
   size_t dps = 0;
   double ms = 0.0;
+  double tile_size = 0.0;
+  TiledStepFacts tiles;
 };
 
-// Called after each step of the build with (step, steps).
-using LevelProgress = std::function<void(size_t step, size_t steps)>;
+// How the steps are cut into tiles (dp_tiles.h) and how many threads build them.
+struct TileOptions {
+  double size = 0.0;  // step 0's tile side; step j's is size · 2^j; <= 0: one tile
+  int workers = 1;
+};
+
+// Called after each tile of a step with (step, steps, tiles done, tiles), and once a step
+// is done with tiles done == tiles.
+using LevelProgress = std::function<void(size_t step, size_t steps, size_t done, size_t tiles)>;
+
+// The ring a step's tiles are built with: two of the largest reaches, sqrt(2)·delta, its
+// error-bound rectangles have, so every DP of a tile meets all the DPs its rectangle can
+// overlap (overlap_neighbours), and these theirs.
+double tile_ring(double delta);
 
 // The whole hierarchy from `dps`, sized at delta_0 = delta / 2^start (start_doublings) and
 // simplified once by `first_step` (the one-ring or grid neighbours of the input): step j
 // grows the rectangles to delta_0 · 2^j (grow_rectangles) and simplifies with simplify_level.
+// Each step is built in tiles (tiled_step), its seams checked against `checks`.
 // Returns the `levels` levels at delta · 2^k, k = 0 … levels − 1, finest first; the steps below
 // `delta` only serve the build and are not kept (`steps`, if given, receives every step's
 // facts, finest first). Every level's DPs are a subset, by src, of the level before it.
 std::vector<DpLevel> build_hierarchy(
     std::vector<DifferentialPoint> dps, double eps, double delta, int start, int levels,
-    const std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>&)>& first_step,
-    double shrink, const LevelProgress& progress = {}, std::vector<HierarchyStep>* steps = nullptr);
+    const TileSimplify& first_step, double shrink, const TileOptions& tiles = {}, const CheckSamples& checks = {},
+    const LevelProgress& progress = {}, std::vector<HierarchyStep>* steps = nullptr);
 
 }  // namespace dp

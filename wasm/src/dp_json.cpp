@@ -46,11 +46,14 @@ nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes, si
   j["levels"] = build.levels.empty() ? size_t(1) : build.levels.size();
   j["nodes"] = nodes;
   j["peak_memory_bytes"] = peak_memory_bytes();
-  j["workers"] = 1;
+  j["workers"] = build.workers;
   if (!build.levels.empty()) {
     nlohmann::json levels = nlohmann::json::array(), steps = nlohmann::json::array();
     for (const DpLevel& l : build.levels) levels.push_back({{"delta", l.delta}, {"dps", l.dps.size()}});
-    for (const HierarchyStep& s : build.steps) steps.push_back({{"delta", s.delta}, {"dps", s.dps}, {"ms", s.ms}});
+    for (const HierarchyStep& s : build.steps)
+      steps.push_back({{"delta", s.delta}, {"dps", s.dps}, {"ms", s.ms}, {"tile_size", s.tile_size},
+                       {"tiles", s.tiles.tiles}, {"seam_added", s.tiles.seam_added},
+                       {"seam_uncovered", s.tiles.seam_uncovered}});
     j["hierarchy"] = {{"start_doublings", build.start_doublings}, {"levels", levels}, {"steps", steps}};
   }
   return j;

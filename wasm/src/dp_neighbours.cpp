@@ -51,18 +51,51 @@ std::vector<std::vector<uint32_t>> grid_neighbours(const std::vector<Differentia
   return out;
 }
 
+namespace {
+
+// The one-ring of vertex vertex_of(k) for each k, as indices k' of dps (local_of: a vertex's
+// index in dps, or UINT32_MAX where it has none), kept where it overlaps.
+template <class VertexOf, class LocalOf>
+std::vector<std::vector<uint32_t>> one_ring_neighbours(const std::vector<DifferentialPoint>& dps,
+                                                       const TriMesh& mesh, VertexOf vertex_of,
+                                                       LocalOf local_of) {
+  std::vector<std::vector<uint32_t>> out(dps.size());
+  for (uint32_t k = 0; k < dps.size(); ++k) {
+    const TriMesh::VertexHandle vh = mesh.vertex_handle(int(vertex_of(k)));
+    const TangentRect rv(dps[k]);
+    for (auto w : mesh.vv_range(vh)) {
+      const uint32_t q = w == vh ? UINT32_MAX : local_of(uint32_t(w.idx()));
+      if (q != UINT32_MAX && overlaps(rv, TangentRect(dps[q]))) out[k].push_back(q);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<DifferentialPoint>& dps,
                                                    const TriMesh& mesh) {
   if (dps.size() != mesh.n_vertices())
     throw std::invalid_argument("mesh_neighbours: " + std::to_string(dps.size()) + " DPs for " +
                                 std::to_string(mesh.n_vertices()) + " vertices");
-  std::vector<std::vector<uint32_t>> out(dps.size());
-  for (auto vh : mesh.vertices()) {
-    const TangentRect rv(dps[vh.idx()]);
-    for (auto w : mesh.vv_range(vh))
-      if (w != vh && overlaps(rv, TangentRect(dps[w.idx()]))) out[vh.idx()].push_back(uint32_t(w.idx()));
-  }
-  return out;
+  const auto same = [](uint32_t v) { return v; };
+  return one_ring_neighbours(dps, mesh, same, same);
+}
+
+std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<DifferentialPoint>& dps,
+                                                   const std::vector<uint32_t>& vertices,
+                                                   const TriMesh& mesh) {
+  if (dps.size() != vertices.size())
+    throw std::invalid_argument("mesh_neighbours: " + std::to_string(dps.size()) + " DPs for " +
+                                std::to_string(vertices.size()) + " vertices");
+  // Every vertex, ascending: the identity, without a search a lookup.
+  if (vertices.size() == mesh.n_vertices()) return mesh_neighbours(dps, mesh);
+  return one_ring_neighbours(
+      dps, mesh, [&](uint32_t k) { return vertices[k]; },
+      [&](uint32_t v) {
+        const auto it = std::lower_bound(vertices.begin(), vertices.end(), v);
+        return it != vertices.end() && *it == v ? uint32_t(it - vertices.begin()) : UINT32_MAX;
+      });
 }
 
 namespace {

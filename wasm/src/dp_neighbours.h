@@ -18,6 +18,12 @@ std::vector<std::vector<uint32_t>> grid_neighbours(const std::vector<Differentia
 std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<DifferentialPoint>& dps,
                                                    const TriMesh& mesh);
 
+// The same for some of the vertices (a tile, dp_tiles.h): dps[k] is vertex vertices[k],
+// `vertices` ascending; the one-ring is kept where it is among them and overlaps.
+std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<DifferentialPoint>& dps,
+                                                   const std::vector<uint32_t>& vertices,
+                                                   const TriMesh& mesh);
+
 // Any DP set (a level of the hierarchy, dp_hierarchy.h): p and q are neighbours where their
 // centres lie within hypot(a_p, b_p) + hypot(a_q, b_q) of each other (no closer pair of
 // rectangles can miss), their normals face the same side (n_p·n_q > 0: the two sides of a

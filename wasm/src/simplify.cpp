@@ -377,4 +377,10 @@ std::vector<uint32_t> simplify_mesh(const std::vector<DifferentialPoint>& dps, c
   return simplify(small, mesh_neighbours(small, mesh), progress);
 }
 
+std::vector<uint32_t> simplify_mesh(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& vertices,
+                                    const TriMesh& mesh, double shrink) {
+  const std::vector<DifferentialPoint> small = shrink_rectangles(dps, shrink);
+  return simplify(small, mesh_neighbours(small, vertices, mesh));
+}
+
 }  // namespace dp

@@ -51,4 +51,8 @@ std::vector<uint32_t> simplify_mesh(const std::vector<DifferentialPoint>& dps, c
                                     double shrink = kSimplifyShrink,
                                     const SimplifyProgress& progress = {});
 
+// The same for some of its vertices (a tile): dps[k] is vertex vertices[k], ascending.
+std::vector<uint32_t> simplify_mesh(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& vertices,
+                                    const TriMesh& mesh, double shrink = kSimplifyShrink);
+
 }  // namespace dp

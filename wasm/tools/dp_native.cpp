@@ -1,9 +1,10 @@
 // Native twin of `diffpoints build` for benchmarks: the same pipeline without WebAssembly,
 // so one run can report native and WASM times side by side.
 //   dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--raw]
-//             [--levels N] [--holes]
+//             [--levels N] [--workers N] [--tile-size S] [--holes]
 // Prints the build report as one JSON line, with "cpu_ms": the process's CPU time up to the end
-// of the build and encode (what a busy host inflates far less than wall time). --holes adds "uncovered": per level (one for a
+// of the build and encode (what a busy host inflates far less than wall time) and "wall_ms",
+// the same in wall-clock time (what more workers shorten). --holes adds "uncovered": per level (one for a
 // flat build) the dense true-surface samples no rectangle covers (coverage.h), of "dense".
 #include <time.h>
 
@@ -43,7 +44,7 @@ std::vector<dp::OrientedPoint> dense_samples(const std::string& bytes, const std
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw] [--levels N] [--holes]\n");
+    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw] [--levels N] [--workers N] [--tile-size S] [--holes]\n");
     return 2;
   }
   dp::BuildOptions options;
@@ -66,6 +67,8 @@ int main(int argc, char** argv) {
       else if (flag == "--delta") options.delta = std::atof(value.c_str());
       else if (flag == "--grid") options.grid = std::atoi(value.c_str());
       else if (flag == "--levels") options.levels = std::atoi(value.c_str());
+      else if (flag == "--workers") options.workers = std::atoi(value.c_str());
+      else if (flag == "--tile-size") options.tile_size = std::atof(value.c_str());
       else if (flag == "--curvature")
         options.curvature = value == "taubin" ? dp::CurvatureEstimator::Taubin : dp::CurvatureEstimator::Quadric;
       else {
@@ -74,6 +77,8 @@ int main(int argc, char** argv) {
       }
     }
   }
+  timespec wall_start{};
+  clock_gettime(CLOCK_MONOTONIC, &wall_start);
   std::ifstream in(model, std::ios::binary);
   if (!in) {
     std::fprintf(stderr, "%s: cannot open\n", model.c_str());
@@ -92,6 +97,9 @@ int main(int argc, char** argv) {
     timespec cpu{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
     report["cpu_ms"] = cpu.tv_sec * 1e3 + cpu.tv_nsec * 1e-6;
+    timespec wall{};
+    clock_gettime(CLOCK_MONOTONIC, &wall);
+    report["wall_ms"] = (wall.tv_sec - wall_start.tv_sec) * 1e3 + (wall.tv_nsec - wall_start.tv_nsec) * 1e-6;
     if (holes) {
       const std::vector<dp::OrientedPoint> dense = dense_samples(bytes, model, result);
       nlohmann::json uncovered = nlohmann::json::array();

@@ -1,0 +1,41 @@
+// One step of the DP hierarchy built tile by tile (issue 14, dp_tiles.h): every tile's DPs
+// and its ring simplified on their own, each DP kept where the tile holding its centre kept
+// it, then the seams mended. A tile's build covers its own cube, but near a border it may
+// lean on a ring DP that the next tile deleted (that tile leaning on one of ours in turn): the
+// union can open holes along the borders that neither tile has. So every dense sample of the
+// true surface (coverage.h) within `ring` of an inner border that the union leaves uncovered
+// takes back, from its own tile's kept DPs, the nearest one that covers it. What comes out depends on the tiles alone, never
+// on how many workers built them.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "coverage.h"
+#include "differential_point.h"
+#include "dp_tiles.h"
+
+namespace dp {
+
+// Simplifies one tile: `dps` its DPs, dps[k] at index ids[k] of the step (ascending).
+// Returns the kept k, ascending.
+using TileSimplify =
+    std::function<std::vector<uint32_t>(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& ids)>;
+
+// The dense samples of the true surface that `keep` accepts (dense_mesh_samples or
+// dense_patch_samples): made for the borders alone, never for the whole model at once.
+using CheckSamples = std::function<std::vector<OrientedPoint>(const SampleFilter& keep)>;
+
+struct TiledStepFacts {
+  size_t tiles = 0;           // tiles with DPs
+  size_t seam_added = 0;      // DPs taken back along borders
+  size_t seam_uncovered = 0;  // border samples that no kept DP of their tile covers
+};
+
+// The kept indices of `dps`, ascending; no mending where `checks` is empty.
+std::vector<uint32_t> tiled_step(const std::vector<DifferentialPoint>& dps, const TileGrid& grid, double ring,
+                                 const TileSimplify& simplify_tile, const CheckSamples& checks,
+                                 int workers, const std::function<void(size_t done, size_t total)>& progress,
+                                 TiledStepFacts* facts = nullptr);
+
+}  // namespace dp
