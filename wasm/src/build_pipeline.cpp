@@ -90,7 +90,7 @@ double first_step_delta(const BuildOptions& o, const std::vector<Vec3>& points, 
   const double spacing = median_spacing(points);
   r.start_doublings = start_doublings(r.delta, spacing);
   const double delta_0 = std::ldexp(r.delta, -r.start_doublings);
-  tiles.size = o.tile_size > 0.0 ? o.tile_size : auto_tile_size(spacing > 0.0 ? spacing : delta_0, tile_ring(delta_0));
+  tiles.size = o.tile_size > 0.0 ? o.tile_size : auto_tile_size(spacing > 0.0 ? spacing : delta_0);
   tiles.workers = resolve_workers(o.workers);
   return delta_0;
 }

@@ -120,7 +120,7 @@ std::vector<DpLevel> build_hierarchy(
     return simplify_level(part, shrink);
   };
   std::vector<DpLevel> out;
-  const size_t total = size_t(start) + size_t(levels);
+  const size_t total = size_t(start) + size_t(levels), first_dps = dps.size();
   for (size_t step = 0; step < total; ++step) {
     const auto t0 = Clock::now();
     DpLevel level;
@@ -128,7 +128,7 @@ std::vector<DpLevel> build_hierarchy(
     if (step > 0) grow_rectangles(dps, eps, level.delta);
     HierarchyStep facts;
     facts.delta = level.delta;
-    facts.tile_size = tiles.size > 0.0 ? std::ldexp(tiles.size, int(step)) : 0.0;
+    facts.tile_size = tiles.size > 0.0 ? step_tile_size(tiles.size, first_dps, dps.size(), tile_ring(level.delta)) : 0.0;
     Vec3 lo, hi;
     bounding_box(dps, lo, hi);
     const TileGrid grid = tile_grid(lo, hi, facts.tile_size);

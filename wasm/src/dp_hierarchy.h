@@ -50,7 +50,7 @@ struct HierarchyStep {
 
 // How the steps are cut into tiles (dp_tiles.h) and how many threads build them.
 struct TileOptions {
-  double size = 0.0;  // step 0's tile side; step j's is size · 2^j; <= 0: one tile
+  double size = 0.0;  // step 0's tile side (later steps': step_tile_size); <= 0: one tile
   int workers = 1;
 };
 

@@ -46,8 +46,11 @@ TileGrid tile_grid(const Vec3& lo, const Vec3& hi, double size) {
   return g;
 }
 
-double auto_tile_size(double spacing, double ring) {
-  return std::max(spacing * std::sqrt(double(kTileSamples)), kRingsPerTile * ring);
+double auto_tile_size(double spacing) { return spacing * std::sqrt(double(kTileSamples)); }
+
+double step_tile_size(double first, size_t first_dps, size_t dps, double ring) {
+  const double thinned = dps > 0 ? first * std::sqrt(double(first_dps) / double(dps)) : first;
+  return std::max(thinned, kRingsPerTile * ring);
 }
 
 std::vector<std::vector<uint32_t>> tile_members(const TileGrid& grid, const std::vector<DifferentialPoint>& dps,

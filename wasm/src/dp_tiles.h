@@ -29,9 +29,14 @@ struct TileGrid {
 TileGrid tile_grid(const Vec3& lo, const Vec3& hi, double size);
 
 // The side of step 0's tiles: about kTileSamples samples of median spacing h each (a surface
-// of n samples spacing h has area ≈ n·h², so a cube of side h·sqrt(m) holds about m of them),
-// and at least 4 rings wide, so a tile's ring adds at most 2.25 times its samples.
-double auto_tile_size(double spacing, double ring);
+// of n samples spacing h has an area of about n·h², so a cube of side h·sqrt(m) holds about
+// m of them where the surface crosses it flat).
+double auto_tile_size(double spacing);
+
+// The side of a later step's tiles, for `dps` DPs where step 0 had `first_dps` on tiles of
+// side `first`: as many DPs a tile as at step 0 (the area a DP stands for grows as the DPs
+// thin out), and at least 4 rings wide, so a tile's ring adds at most 2.25 times its DPs.
+double step_tile_size(double first, size_t first_dps, size_t dps, double ring);
 
 // For each tile, ascending, the indices of the DPs whose centres lie within `ring` (per axis)
 // of its cube: its own and its ring's.

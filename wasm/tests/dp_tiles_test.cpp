@@ -25,7 +25,7 @@ BuildResult tiled_build(const std::string& bytes, const std::string& name, int w
   options.eps = 0.1;
   options.delta = 0.2;
   options.levels = 3;
-  options.tile_size = 0.45;  // about 5 × 5 × 5 tiles over the unit sphere at the first step
+  options.tile_size = 0.6;  // 4 × 4 × 4 tiles over the unit sphere at the first step
   options.workers = workers;
   return build_differential_points(bytes, name, options);
 }
