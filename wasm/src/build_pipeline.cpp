@@ -259,10 +259,10 @@ void build_mesh(ReadMesh&& read, const std::string& name, const BuildOptions& o,
   r.kind = SourceKind::Mesh;
 }
 
-}  // namespace
-
-BuildResult build_differential_points(std::string_view bytes, const std::string& name,
-                                      const BuildOptions& options, const ProgressFn& progress) {
+// `release` frees the bytes once the mesh is read (the caller's copy of a file in
+// WebAssembly memory, which a big mesh's build should not carry).
+BuildResult build_from_file(std::string_view bytes, const std::function<void()>& release, const std::string& name,
+                            const BuildOptions& options, const ProgressFn& progress) {
   check_options(options, name);
   if (bytes.empty()) throw InputError(name + ": file is empty");
   BuildResult r;
@@ -271,13 +271,30 @@ BuildResult build_differential_points(std::string_view bytes, const std::string&
   if (ext == "bpt" || (ext == "obj" && obj_has_freeform(bytes))) {
     build_parametric(bytes, name, ext, options, progress, r);
   } else if (ext == "obj" || ext == "ply" || ext == "off" || ext == "stl") {
-    build_mesh([&] { return read_mesh(bytes, name, &r.mesh_report); }, name, options, progress, r);
+    build_mesh([&] {
+      TriMesh mesh = read_mesh(bytes, name, &r.mesh_report);
+      release();
+      return mesh;
+    }, name, options, progress, r);
   } else {
     throw InputError(name + ": unsupported format '." + ext +
                      "' (expected .bpt, .obj, .ply, .off or .stl)");
   }
   if (r.dps.empty()) throw InputError(name + ": the model has no points");
   return r;
+}
+
+}  // namespace
+
+BuildResult build_differential_points(std::string_view bytes, const std::string& name,
+                                      const BuildOptions& options, const ProgressFn& progress) {
+  return build_from_file(bytes, [] {}, name, options, progress);
+}
+
+BuildResult build_differential_points_owning(std::string&& bytes, const std::string& name,
+                                             const BuildOptions& options, const ProgressFn& progress) {
+  std::string owned = std::move(bytes);
+  return build_from_file(owned, [&] { std::string().swap(owned); }, name, options, progress);
 }
 
 BuildResult build_differential_points(const std::vector<float>& position, const std::vector<uint32_t>& index,

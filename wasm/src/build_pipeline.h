@@ -68,6 +68,10 @@ using ProgressFn = std::function<void(const char* stage, size_t done, size_t tot
 BuildResult build_differential_points(std::string_view bytes, const std::string& name,
                                       const BuildOptions& options, const ProgressFn& progress = {});
 
+// The same from bytes it owns, freed once a mesh is read (parametric inputs keep them).
+BuildResult build_differential_points_owning(std::string&& bytes, const std::string& name,
+                                             const BuildOptions& options, const ProgressFn& progress = {});
+
 // The same from triangle arrays (read_mesh_arrays: welded, then repaired as a file is).
 BuildResult build_differential_points(const std::vector<float>& position, const std::vector<uint32_t>& index,
                                       const std::string& name, const BuildOptions& options,
