@@ -1,5 +1,5 @@
 // `diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N]
-//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--json]`
+//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--workers N] [--tile-size S] [--json]`
 // Writes the packed 13-byte encoding, or with --raw the 62-byte records (docs/FORMAT.md).
 import { writeFile } from 'node:fs/promises';
 import path from 'node:path';
@@ -8,7 +8,7 @@ import { callCore } from './core_node.js';
 import { UsageError, readInput, parseNumber } from './args.js';
 
 export const buildUsage =
-  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--json]';
+  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--workers N] [--tile-size S] [--json]';
 
 export async function buildCommand(argv) {
   const { values, positionals } = parseArgs({
@@ -25,6 +25,8 @@ export async function buildCommand(argv) {
       neighbours: { type: 'string' },
       raw: { type: 'boolean', default: false },
       levels: { type: 'string' },
+      workers: { type: 'string' },
+      'tile-size': { type: 'string' },
       json: { type: 'boolean', default: false },
     },
   });
@@ -38,6 +40,14 @@ export async function buildCommand(argv) {
   if (values.eps !== undefined) options.eps = parseNumber('--eps', values.eps);
   if (values.delta !== undefined) options.delta = parseNumber('--delta', values.delta);
   if (values.levels !== undefined) options.levels = parseNumber('--levels', values.levels, { integer: true });
+  if (values.workers !== undefined) {
+    options.workers = parseNumber('--workers', values.workers, { integer: true });
+    if (options.workers < 1 || options.workers > 256) throw new UsageError(`--workers must be in [1, 256], got '${values.workers}'`);
+  }
+  if (values['tile-size'] !== undefined) {
+    options.tileSize = parseNumber('--tile-size', values['tile-size']);
+    if (!(options.tileSize > 0)) throw new UsageError(`--tile-size must be a positive number, got '${values['tile-size']}'`);
+  }
   if (values.grid !== undefined) options.grid = parseNumber('--grid', values.grid, { integer: true });
   if (values.curvature !== undefined) {
     if (!['taubin', 'quadric'].includes(values.curvature)) {

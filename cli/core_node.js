@@ -18,7 +18,12 @@ export function createCoreInstance() {
   const createDpCore = createRequire(import.meta.url)(coreModulePath);
   // Handing over the bytes keeps emscripten from trying fetch() on a file path (node 18+).
   const wasmBinary = readFileSync(coreModulePath.replace(/\.cjs$/, '.wasm'));
-  return createDpCore({ wasmBinary, printErr: () => {}, print: () => {} });
+  // The core's pool of threads (node worker_threads, wasm/CMakeLists.txt) is made as it loads;
+  // idle, it must not keep node running once the command is done.
+  return createDpCore({ wasmBinary, printErr: () => {}, print: () => {} }).then((core) => {
+    for (const worker of [...(core.PThread?.unusedWorkers ?? []), ...(core.PThread?.runningWorkers ?? [])]) worker.unref();
+    return core;
+  });
 }
 
 export function loadCore() {

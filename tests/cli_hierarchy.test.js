@@ -3,6 +3,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync, writeFileSync, statSync } from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { run, tempDir, lastJsonLine } from './cli_helpers.js';
 import { makeModel } from '../bench/make_scale_models.js';
@@ -20,7 +21,7 @@ test('build --levels 3 reports its levels, nodes, memory and steps', () => {
   assert.equal(built.code, 0, built.stderr);
   assert.equal(report.levels, 3);
   assert.ok(report.nodes > 3, String(report.nodes));
-  assert.equal(report.workers, 1);
+  assert.equal(report.workers, Math.max(1, os.cpus().length), 'one worker a CPU by default');
   assert.ok(report.peak_memory_bytes > 1 << 20);
   assert.equal(report.bytes, statSync(out).size);
   const [l0, l1, l2] = report.hierarchy.levels;
@@ -78,4 +79,30 @@ test('inspect --points on a partial download prints the coarser cut and says the
   assert.ok(points.length > 0);
   assert.ok(points.every((d) => d.level === 1), 'level 1 stands in where level 0 has not arrived');
   assert.equal(points.length, report.hierarchy.levels[1].dps);
+});
+
+test('tiles: 1 and 2 workers write the same bytes, every step cut and mended at its borders', () => {
+  // Tiles of at least 0.35 (4 rings: 0.57 here) cut the torus (2.8 × 2.8 × 0.8) at the first step.
+  const args = (workers, file) => ['build', model, '-o', file, '--levels', '3', '--delta', '0.1', '--eps', '0.05',
+    '--tile-size', '0.35', '--workers', String(workers), '--json'];
+  const files = [1, 2].map((w) => path.join(dir, `tiled-${w}.dp`));
+  const reports = [1, 2].map((w, k) => {
+    const r = run(args(w, files[k]));
+    assert.equal(r.code, 0, r.stderr);
+    return lastJsonLine(r.stdout);
+  });
+  assert.deepEqual(reports.map((r) => r.workers), [1, 2]);
+  const first = reports[0].hierarchy.steps[0];
+  assert.ok(first.tiles > 8, JSON.stringify(first));
+  assert.ok(first.tile_size >= 0.35, String(first.tile_size));
+  assert.ok(readFileSync(files[0]).equals(readFileSync(files[1])), '1 and 2 workers differ');
+  assert.deepEqual(reports[1].hierarchy.steps.map((s) => s.dps), reports[0].hierarchy.steps.map((s) => s.dps));
+});
+
+test('build refuses a bad --workers or --tile-size', () => {
+  for (const bad of ['--workers=0', '--workers=1.5', '--tile-size=-1', '--tile-size=0', '--tile-size=x']) {
+    const r = run(['build', model, '-o', path.join(dir, 'bad.dp'), '--levels', '2', bad]);
+    assert.equal(r.code, 2, `${bad}: ${r.stderr}`);
+    assert.match(r.stderr, new RegExp(bad.split('=')[0]));
+  }
 });

@@ -38,44 +38,68 @@ endif()
 
 # Bad input is reported by InputError, caught at the API. WebAssembly's own exceptions
 # (-fwasm-exceptions) cost nothing until one is thrown; Emscripten's JS ones (-fexceptions)
-# route every call that may throw through a JS trampoline.
+# route every call that may throw through a JS trampoline. With threads (-pthread) emscripten
+# 3.1.6 cannot catch WebAssembly's exceptions (every InputError escaped to JavaScript as a bare
+# WebAssembly.Exception), so the threaded node flavour uses the JS ones.
 set(DP_WASM_EH "-fwasm-exceptions" CACHE STRING "Emscripten exception mode: -fwasm-exceptions or -fexceptions")
 # -msimd128: 128-bit SIMD (every current browser and node 16+) lets the compiler vectorise
 # the geometric tests; measured on a quiet machine it saves about 3% of the teapot's
 # simplification (2,465 against 2,541 ms) and nothing measurable on meshes.
 if(EMSCRIPTEN)
-  add_compile_options(${DP_WASM_EH} -msimd128)
+  set(DP_WASM_FLAGS ${DP_WASM_EH} -msimd128)
+  set(DP_WASM_MT_FLAGS -fexceptions -msimd128 -pthread)
 endif()
 
-# OpenMesh Core (BSD-3), static, with OM_STATIC_BUILD so its IO readers register themselves.
 file(GLOB_RECURSE OPENMESH_CORE_SOURCES "${OPENMESH_SRC}/src/OpenMesh/Core/*.cc")
-add_library(openmesh_core STATIC ${OPENMESH_CORE_SOURCES})
-target_include_directories(openmesh_core SYSTEM PUBLIC "${OPENMESH_SRC}/src")
-target_compile_definitions(openmesh_core PUBLIC OM_STATIC_BUILD _USE_MATH_DEFINES)
-target_compile_options(openmesh_core PRIVATE -w)
-
 file(GLOB DP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-add_library(dpcore STATIC ${DP_SOURCES})
-target_include_directories(dpcore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
-target_link_libraries(dpcore PUBLIC openmesh_core third_party_headers)
-target_compile_options(dpcore PRIVATE -Wall -Wextra)
-target_compile_definitions(dpcore PUBLIC DP_CORE_VERSION="${PROJECT_VERSION}")
+# The core library `name` over OpenMesh's Core (BSD-3, static, with OM_STATIC_BUILD so its IO
+# readers register themselves) built as `openmesh`, both compiled with the flags that follow
+# (the threaded WebAssembly flavour needs every object built with -pthread).
+function(dp_core_library name openmesh)
+  add_library(${openmesh} STATIC ${OPENMESH_CORE_SOURCES})
+  target_include_directories(${openmesh} SYSTEM PUBLIC "${OPENMESH_SRC}/src")
+  target_compile_definitions(${openmesh} PUBLIC OM_STATIC_BUILD _USE_MATH_DEFINES)
+  target_compile_options(${openmesh} PRIVATE ${ARGN} -w)
+  add_library(${name} STATIC ${DP_SOURCES})
+  target_include_directories(${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
+  target_link_libraries(${name} PUBLIC ${openmesh} third_party_headers)
+  target_compile_options(${name} PRIVATE ${ARGN} -Wall -Wextra)
+  target_compile_definitions(${name} PUBLIC DP_CORE_VERSION="${PROJECT_VERSION}")
+endfunction()
+dp_core_library(dpcore openmesh_core ${DP_WASM_FLAGS})
+if(NOT EMSCRIPTEN)
+  find_package(Threads REQUIRED)
+  target_link_libraries(dpcore PUBLIC Threads::Threads)
+endif()
 
 if(EMSCRIPTEN)
   set(DP_WASM_LINK
     --bind -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sMODULARIZE=1 -sEXPORT_NAME=createDpCore
-    -sFILESYSTEM=0 -sEXIT_RUNTIME=0 ${DP_WASM_EH} -O2)
+    -sFILESYSTEM=0 -sEXIT_RUNTIME=0 -O2)
   # Browser: an ES module loaded by the module worker.
   add_executable(dpcore_web bindings/wasm_api.cpp)
   target_link_libraries(dpcore_web PRIVATE dpcore)
-  target_link_options(dpcore_web PRIVATE ${DP_WASM_LINK} -sEXPORT_ES6=1 -sENVIRONMENT=web,worker)
+  target_compile_options(dpcore_web PRIVATE ${DP_WASM_FLAGS})
+  target_link_options(dpcore_web PRIVATE ${DP_WASM_LINK} ${DP_WASM_EH} -sEXPORT_ES6=1 -sENVIRONMENT=web,worker)
   # Node: CommonJS (-sEXPORT_ES6 breaks under node in emscripten 3.1.6: __dirname). The
   # glue's own uncaughtException/unhandledRejection handlers rethrow from its one minified
   # line, so node printed that line (56 KB) under any error of the CLI's: the CLI handles
   # its errors itself.
+  # Threads (issue 14: tiles built by a pool): Emscripten's pthreads are node worker_threads
+  # over one shared memory, so the tiles run the same C++ as natively and the output cannot
+  # depend on the number of workers. The pool is made when the module loads (a build blocks
+  # the main thread, which then cannot start a worker), max(2, CPUs) of them, the most
+  # resolve_workers (tile_pool.cpp) hands out; the browser flavour stays
+  # without threads (no SharedArrayBuffer, so no cross-origin isolation needed).
+  dp_core_library(dpcore_mt openmesh_core_mt ${DP_WASM_MT_FLAGS})
+  # The pool's worker script is dpcore_node.worker.js, CommonJS; the repository's package.json
+  # says "type": "module", which would make node read it as an ES module.
+  file(WRITE "${CMAKE_BINARY_DIR}/package.json" "{ \"type\": \"commonjs\" }\n")
   add_executable(dpcore_node bindings/wasm_api.cpp)
-  target_link_libraries(dpcore_node PRIVATE dpcore)
-  target_link_options(dpcore_node PRIVATE ${DP_WASM_LINK} -sENVIRONMENT=node
+  target_link_libraries(dpcore_node PRIVATE dpcore_mt)
+  target_compile_options(dpcore_node PRIVATE ${DP_WASM_MT_FLAGS})
+  target_link_options(dpcore_node PRIVATE ${DP_WASM_LINK} ${DP_WASM_MT_FLAGS} -sENVIRONMENT=node,worker
+    "-sPTHREAD_POOL_SIZE=Math.max(2,require('os').cpus().length)"
     -sNODEJS_CATCH_EXIT=0 -sNODEJS_CATCH_REJECTION=0)
   set_target_properties(dpcore_web PROPERTIES SUFFIX ".mjs")
   set_target_properties(dpcore_node PROPERTIES SUFFIX ".cjs")

@@ -82,6 +82,8 @@ dp::BuildOptions options_from_js(const val& o) {
   if (o.hasOwnProperty("fit")) opt.fit = o["fit"].as<bool>();
   if (o.hasOwnProperty("reference")) opt.reference = o["reference"].as<bool>();
   if (o.hasOwnProperty("levels")) opt.levels = o["levels"].as<int>();
+  if (o.hasOwnProperty("tileSize")) opt.tile_size = o["tileSize"].as<double>();
+  if (o.hasOwnProperty("workers")) opt.workers = o["workers"].as<int>();
   if (o.hasOwnProperty("neighbours")) opt.neighbour_ring = o["neighbours"].as<int>() == 24 ? 2 : 1;
   if (o.hasOwnProperty("curvature"))
     opt.curvature = o["curvature"].as<std::string>() == "taubin" ? dp::CurvatureEstimator::Taubin
@@ -90,7 +92,7 @@ dp::BuildOptions options_from_js(const val& o) {
 }
 
 // build(input, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw,
-//       reference, levels}, progress(stage, done, total))
+//       reference, levels, tileSize, workers}, progress(stage, done, total))
 //   input: the file's bytes (Uint8Array), or a triangle mesh {position, index} (typed arrays:
 //   x, y, z per vertex, three vertex numbers per triangle; glTF and Draco unpacked by the page)
 //   → {ok, report (JSON text), file, reference (reference_to_js) when options.reference}
@@ -107,7 +109,7 @@ val build(val input, const std::string& name, val options, val progress) {
         arrays ? dp::build_differential_points(typed_array_from_js<float>(input["position"], name + ": position"),
                                                typed_array_from_js<uint32_t>(input["index"], name + ": index"), name,
                                                opt, report_progress)
-               : dp::build_differential_points(input.as<std::string>(), name, opt, report_progress);
+               : dp::build_differential_points_owning(input.as<std::string>(), name, opt, report_progress);
     const bool raw = !options.isUndefined() && !options.isNull() && options.hasOwnProperty("raw") &&
                      options["raw"].as<bool>();
     size_t nodes = 0;
