@@ -90,7 +90,7 @@ dp::BuildOptions options_from_js(const val& o) {
 }
 
 // build(input, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw,
-//       reference, levels}, progress(stage, done, total))
+//       compress, reference, levels}, progress(stage, done, total))
 //   input: the file's bytes (Uint8Array), or a triangle mesh {position, index} (typed arrays:
 //   x, y, z per vertex, three vertex numbers per triangle; glTF and Draco unpacked by the page)
 //   → {ok, report (JSON text), file, reference (reference_to_js) when options.reference}
@@ -108,15 +108,17 @@ val build(val input, const std::string& name, val options, val progress) {
                                                typed_array_from_js<uint32_t>(input["index"], name + ": index"), name,
                                                opt, report_progress)
                : dp::build_differential_points(input.as<std::string>(), name, opt, report_progress);
-    const bool raw = !options.isUndefined() && !options.isNull() && options.hasOwnProperty("raw") &&
-                     options["raw"].as<bool>();
+    const auto flag = [&](const char* key) {
+      return !options.isUndefined() && !options.isNull() && options.hasOwnProperty(key) && options[key].as<bool>();
+    };
+    const dp::DpEncoding encoding =
+        flag("raw") ? dp::DpEncoding::Raw : flag("compress") ? dp::DpEncoding::Compressed : dp::DpEncoding::Packed;
     size_t nodes = 0;
-    const std::vector<uint8_t> file =
-        dp::encode_build_file(result, raw ? dp::DpEncoding::Raw : dp::DpEncoding::Packed, &nodes);
+    const std::vector<uint8_t> file = dp::encode_build_file(result, encoding, &nodes);
     report_progress("encode", result.dps.size(), result.dps.size());
     val r = val::object();
     r.set("ok", true);
-    r.set("report", dp::build_report_json(result, file.size(), nodes).dump());
+    r.set("report", dp::build_report_json(result, encoding, file.size(), nodes).dump());
     r.set("file", bytes_to_js(file));
     if (opt.reference) r.set("reference", reference_to_js(result.reference));
     return r;

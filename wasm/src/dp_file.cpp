@@ -11,6 +11,7 @@
 
 #include "crc32.h"
 #include "dp_codec.h"
+#include "dp_compressed_chunk.h"
 #include "input_error.h"
 #include "rectangle_size.h"
 
@@ -83,6 +84,11 @@ class ByteReader {
     }
     fail("malformed varint");
   }
+  const uint8_t* here() const { return reinterpret_cast<const uint8_t*>(b_.data()) + pos_; }
+  void skip(size_t n) {
+    need(n, "data");
+    pos_ += n;
+  }
   void raw(void* p, size_t n) {
     need(n, "data");
     std::memcpy(p, b_.data() + pos_, n);
@@ -149,20 +155,25 @@ void resolve_size_from_bounds(DifferentialPoint& d, const DpFileHeader& h) {
   d.b = ab[1];
 }
 
+// The size bytes of the packed and compressed encodings: w = 0 the eps/delta rectangle.
+void resolve_size_codes(DifferentialPoint& d, uint8_t w, uint8_t h_code, const DpFileHeader& h) {
+  if (w == 0) {
+    resolve_size_from_bounds(d, h);
+    return;
+  }
+  d.explicit_size = true;
+  d.a = decode_extent(w, h.delta);
+  d.b = decode_extent(h_code, h.delta);
+}
+
 DifferentialPoint read_packed_record(ByteReader& r, const DpFileHeader& h) {
   uint8_t record[kPackedRecordBytes];
   r.raw(record, kPackedRecordBytes);
   DifferentialPoint d = decode_packed(record, codec_frame(h));
   const uint8_t first = sized_records(h) ? r.u8() : 0;
-  if (first == 0) {
-    resolve_size_from_bounds(d, h);
-  } else {
-    const uint8_t second = r.u8();
-    if (second == 0) r.fail("enlarged DP with a zero height byte");
-    d.explicit_size = true;
-    d.a = decode_extent(first, h.delta);
-    d.b = decode_extent(second, h.delta);
-  }
+  const uint8_t second = first == 0 ? 0 : r.u8();
+  if (first != 0 && second == 0) r.fail("enlarged DP with a zero height byte");
+  resolve_size_codes(d, first, second, h);
   return d;
 }
 
@@ -199,7 +210,7 @@ DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   h.version = r.u16();
   if (h.version != 1) r.fail("unsupported version " + std::to_string(h.version));
   const uint8_t enc = r.u8();
-  if (enc > uint8_t(DpEncoding::Packed)) r.fail("unknown encoding " + std::to_string(enc));
+  if (enc > uint8_t(DpEncoding::Compressed)) r.fail("unknown encoding " + std::to_string(enc));
   h.encoding = DpEncoding(enc);
   const uint8_t src = r.u8();
   if (src > 1) r.fail("unknown source kind " + std::to_string(src));
@@ -210,8 +221,8 @@ DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   h.grid = r.u16();
   h.flags = r.u16();
   if (h.flags & ~kDpFlagSizedRecords) r.fail("unknown flags " + std::to_string(h.flags));
-  if (h.flags != 0 && (h.encoding != DpEncoding::Packed || h.source != SourceKind::Parametric))
-    r.fail("the sized-records flag is for packed parametric files");
+  if (h.flags != 0 && (h.encoding == DpEncoding::Raw || h.source != SourceKind::Parametric))
+    r.fail("the sized-records flag is for packed or compressed parametric files");
   const Vec3 lo = r.vec(), hi = r.vec();
   h.bbox_min = lo.cast<float>();
   h.bbox_max = hi.cast<float>();
@@ -224,10 +235,12 @@ DpFileHeader parse_header(ByteReader& r, size_t file_size) {
   if (h.source == SourceKind::Parametric && h.grid < 2) r.fail("parametric file with grid < 2");
   if (const char* problem = dp_header_value_problem(h)) r.fail_at(24, problem);
   if (h.dp_count > h.sample_count) r.fail("more DPs than samples");
-  // Every DP needs at least a record byte, every chunk its header: bound counts by size.
-  const size_t record_bytes = h.encoding == DpEncoding::Raw ? kRawRecordBytes : kPackedRecordBytes;
-  if (h.dp_count > file_size / record_bytes || h.chunk_count > file_size / kDpChunkHeaderBytes)
-    r.fail("counts larger than the file");
+  // Every DP needs at least a record (a compressed one a bit), every chunk its header: bound
+  // counts by size.
+  const uint64_t most_dps = h.encoding == DpEncoding::Raw      ? file_size / kRawRecordBytes
+                            : h.encoding == DpEncoding::Packed ? file_size / kPackedRecordBytes
+                                                               : uint64_t(file_size) * kDpCompressedDpsPerByte;
+  if (h.dp_count > most_dps || h.chunk_count > file_size / kDpChunkHeaderBytes) r.fail("counts larger than the file");
   if (uint64_t(header_bytes) != kDpHeaderBytes + 6ull * materials + 4 || header_bytes > file_size)
     r.fail("inconsistent header size");
   h.materials.resize(materials);
@@ -301,6 +314,30 @@ bool f32_finite(double x) { return std::abs(x) <= double(FLT_MAX); }
 
 bool unit(const Vec3& a) { return a.allFinite() && std::abs(a.norm() - 1.0) <= kDpFrameTolerance; }
 
+// A compressed chunk's payload (the reader at its start): its DPs, each checked as a packed
+// record is, appended to `dps`; returns the last source index.
+uint32_t read_compressed_chunk(ByteReader& r, const DpFileHeader& h, uint32_t c, uint32_t payload, uint32_t count,
+                           uint32_t first_src, uint32_t material, std::vector<DifferentialPoint>& dps) {
+  const size_t at = r.pos();
+  std::vector<uint32_t> sources;
+  std::vector<CompressedRecord> records;
+  decode_compressed_chunk(r.here(), payload, count, first_src, h.sample_count, codec_frame(h), sized_records(h), sources,
+                          records, [&](size_t offset, const std::string& what) {
+                            r.fail_at(at + offset, "chunk " + std::to_string(c) + ": " + what);
+                          });
+  for (uint32_t k = 0; k < count; ++k) {
+    DifferentialPoint& d = records[k].d;
+    resolve_size_codes(d, records[k].w, records[k].h, h);
+    if (const char* problem = dp_value_problem(d, h))
+      r.fail_at(at, "chunk " + std::to_string(c) + ", DP " + std::to_string(k) + ": " + problem);
+    d.src = source_from_linear(sources[k], h.source, h.grid);
+    d.material = h.materials[material];
+    dps.push_back(d);
+  }
+  r.skip(payload);
+  return sources.back();
+}
+
 }  // namespace
 
 const char* dp_header_value_problem(const DpFileHeader& h) {
@@ -331,7 +368,7 @@ const char* dp_value_problem(const DifferentialPoint& d, const DpFileHeader& h) 
 
 std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding) {
   const int grid = build.kind == SourceKind::Parametric ? build.grid : 0;
-  const bool packed = encoding == DpEncoding::Packed;
+  const bool packed = encoding != DpEncoding::Raw;  // packed or compressed: a material table
   const bool mesh = build.kind == SourceKind::Mesh;
   const bool fitted = packed && !mesh &&
       std::any_of(build.dps.begin(), build.dps.end(), [](const DifferentialPoint& d) { return d.explicit_size; });
@@ -382,9 +419,13 @@ std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding
     for (uint8_t c : m.specular) w.u8(c);
   }
   w.u32(w.crc_from(0));
-  // Quantise against the box as the reader will see it (f32).
-  const CodecFrame frame{build.bbox_min.cast<float>().cast<double>(), build.bbox_max.cast<float>().cast<double>(),
-                         double(float(build.delta))};
+  // Quantise against the box as the reader will see it: the f32 numbers just written (the
+  // compressed coding predicts from the box, so writer and reader must hold the same numbers;
+  // GCC 12's -O2 vectoriser dropped the float rounding of double(float(x)) on some components).
+  float box[6], delta;
+  std::memcpy(box, w.bytes.data() + 24, sizeof box);
+  std::memcpy(&delta, w.bytes.data() + 52, sizeof delta);
+  const CodecFrame frame{Vec3(box[0], box[1], box[2]), Vec3(box[3], box[4], box[5]), double(delta)};
 
   std::vector<uint32_t> chunk_src;
   for (const auto& [first, end] : chunks) {
@@ -396,10 +437,17 @@ std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding
     w.u32(material_of[order[first]]);
     w.u32(chunk_src.front());
     w.u32(0);  // checksum, patched below
-    write_sources(w, chunk_src);
-    for (size_t k = first; k < end; ++k) {
-      if (packed) write_packed_record(w, build.dps[order[k]], frame, mesh || fitted);
-      else write_raw_record(w, build.dps[order[k]]);
+    if (encoding == DpEncoding::Compressed) {
+      std::vector<const DifferentialPoint*> chunk_dps;
+      for (size_t k = first; k < end; ++k) chunk_dps.push_back(&build.dps[order[k]]);
+      const std::vector<uint8_t> payload = encode_compressed_chunk(chunk_dps, chunk_src, frame, mesh || fitted);
+      w.bytes.insert(w.bytes.end(), payload.begin(), payload.end());
+    } else {
+      write_sources(w, chunk_src);
+      for (size_t k = first; k < end; ++k) {
+        if (packed) write_packed_record(w, build.dps[order[k]], frame, mesh || fitted);
+        else write_raw_record(w, build.dps[order[k]]);
+      }
     }
     w.put_u32(at, uint32_t(w.bytes.size() - at - kDpChunkHeaderBytes));
     // The checksum covers the chunk header before it and the payload after it.
@@ -446,9 +494,14 @@ DpFile read_dp_file(std::string_view bytes, const std::string& name) {
     if (f.dps.size() + count > h.dp_count) r.fail("more DPs than the header says");
     if (h.encoding == DpEncoding::Raw ? material != kNoMaterial : material >= h.materials.size())
       r.fail("bad material index");
-    const std::vector<uint32_t> sources = read_sources(r, source, count, h.sample_count);
-    if (!f.dps.empty() && material == previous_material && sources.front() <= last_source)
+    if (!f.dps.empty() && material == previous_material && source <= last_source)
       r.fail("source indices out of order");
+    if (h.encoding == DpEncoding::Compressed) {
+      last_source = read_compressed_chunk(r, h, c, payload, count, source, material, f.dps);
+      previous_material = material;
+      continue;
+    }
+    const std::vector<uint32_t> sources = read_sources(r, source, count, h.sample_count);
     for (uint32_t k = 0; k < count; ++k) {
       const size_t at = r.pos();
       DifferentialPoint d = h.encoding == DpEncoding::Raw ? read_raw_record(r, h) : read_packed_record(r, h);

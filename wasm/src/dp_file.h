@@ -1,6 +1,6 @@
 // The .dp container (docs/FORMAT.md): a header, then self-delimiting chunks of DPs that
-// decode as the bytes arrive. Version 1 defines the raw 62-byte record and the packed
-// 13-byte record (SPEC §6, dp_codec.h).
+// decode as the bytes arrive. Version 1 defines the raw 62-byte record, the packed 13-byte
+// record (SPEC §6, dp_codec.h) and the compressed chunk (dp_compressed_chunk.h).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -12,7 +12,9 @@
 
 namespace dp {
 
-enum class DpEncoding : uint8_t { Raw = 0, Packed = 1 };
+// Raw: 62-byte records; Packed: 13-byte records (dp_codec.h); Compressed: the packed values
+// predicted and entropy coded a chunk at a time (dp_compressed_chunk.h).
+enum class DpEncoding : uint8_t { Raw = 0, Packed = 1, Compressed = 2 };
 
 struct DpFileHeader {
   uint16_t version = 1;
@@ -40,12 +42,15 @@ constexpr size_t kDpHeaderBytes = 64;
 // (written when fit_extents shrank rectangles below their eps/delta size).
 constexpr uint16_t kDpFlagSizedRecords = 1;
 
-// Whether packed records of this file carry size bytes after their 13 bytes.
+// Whether packed (or compressed) records of this file carry size bytes.
 inline bool sized_records(const DpFileHeader& h) {
   return h.source == SourceKind::Mesh || (h.flags & kDpFlagSizedRecords);
 }
 constexpr size_t kDpChunkHeaderBytes = 20;
 constexpr uint32_t kDpMaxChunk = 4096;
+// A compressed chunk's payload holds at least a bit a DP (the writer pads), so a header's
+// DP count is bounded by the file's size in every encoding.
+constexpr size_t kDpCompressedDpsPerByte = 8;
 
 // Bounds on decoded values (docs/FORMAT.md, "Validation"): a reader checks them besides
 // the raw fields, since finite fields can still decode to Infinity or to nothing drawable.

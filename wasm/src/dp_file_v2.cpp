@@ -137,7 +137,7 @@ std::vector<uint8_t> write_dp_hierarchy_file(const BuildResult& build, DpEncodin
   h.eps = float(build.eps);
   h.delta = float(build.levels.front().delta);
   // Every coarser DP is a DP of level 0 (nested), so level 0 holds every material.
-  if (encoding == DpEncoding::Packed)
+  if (encoding != DpEncoding::Raw)
     for (const DifferentialPoint& d : levels.front())
       if (std::find(h.materials.begin(), h.materials.end(), d.material) == h.materials.end())
         h.materials.push_back(d.material);
@@ -209,7 +209,7 @@ DpHierarchyFile read_dp_hierarchy_file(std::string_view bytes, const std::string
   DpFileHeader& h = f.header;
   h.version = 2;
   const uint8_t enc = get<uint8_t>(bytes, 6), src = get<uint8_t>(bytes, 7);
-  if (enc > 1) fail(name, "unknown encoding " + std::to_string(enc), 6);
+  if (enc > uint8_t(DpEncoding::Compressed)) fail(name, "unknown encoding " + std::to_string(enc), 6);
   if (src > 1) fail(name, "unknown source kind " + std::to_string(src), 7);
   h.encoding = DpEncoding(enc);
   h.source = src == 0 ? SourceKind::Mesh : SourceKind::Parametric;

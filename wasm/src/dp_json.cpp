@@ -10,7 +10,11 @@ nlohmann::json rgb_json(const Rgb8& c) { return {c[0], c[1], c[2]}; }
 const char* source_name(SourceKind k) { return k == SourceKind::Mesh ? "mesh" : "parametric"; }
 }  // namespace
 
-nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes, size_t nodes) {
+const char* encoding_name(DpEncoding e) {
+  return e == DpEncoding::Raw ? "raw" : e == DpEncoding::Packed ? "packed" : "compressed";
+}
+
+nlohmann::json build_report_json(const BuildResult& build, DpEncoding encoding, size_t file_bytes, size_t nodes) {
   nlohmann::json j;
   j["source"] = source_name(build.kind);
   j["samples"] = build.samples;
@@ -18,6 +22,7 @@ nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes, si
   j["dps_before"] = build.samples;
   j["dps_after"] = build.dps.size();
   j["bytes"] = file_bytes;
+  j["encoding"] = encoding_name(encoding);
   j["bytes_per_dp"] = build.dps.empty() ? 0.0 : double(file_bytes) / double(build.dps.size());
   j["eps"] = build.eps;
   j["delta"] = build.delta;
@@ -58,7 +63,7 @@ nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes, si
 
 nlohmann::json dp_header_json(const DpFileHeader& h, size_t file_bytes) {
   return {{"version", h.version},
-          {"encoding", h.encoding == DpEncoding::Raw ? "raw" : "packed"},
+          {"encoding", encoding_name(h.encoding)},
           {"source", source_name(h.source)},
           {"dps", h.dp_count},
           {"samples", h.sample_count},

@@ -8,11 +8,12 @@
 
 namespace dp {
 
-// samples, dps, bytes, bytes_per_dp, eps, delta, timings_ms{stage: ms}, and the input's facts;
+// samples, dps, bytes, encoding (raw, packed or compressed), bytes_per_dp, eps, delta,
+// timings_ms{stage: ms}, and the input's facts;
 // levels (1 for a flat build), nodes (of the file's node table; 0 in a version-1 file),
 // peak_memory_bytes, workers, and for a hierarchy "hierarchy": its levels' deltas and DP
 // counts and the steps of its build.
-nlohmann::json build_report_json(const BuildResult& build, size_t file_bytes, size_t nodes = 0);
+nlohmann::json build_report_json(const BuildResult& build, DpEncoding encoding, size_t file_bytes, size_t nodes = 0);
 
 nlohmann::json dp_header_json(const DpFileHeader& header, size_t file_bytes);
 

@@ -1,9 +1,12 @@
 // Seeded mutation fuzzer for the C++ .dp decoder.
-//   dp_fuzz <iterations> <seed.dp>...
-// Mutates the seeds (bit flips, byte overwrites, truncation, insertion, deletion, chunk
-// splices) and decodes each result. Reports crashes (any exception other than InputError;
-// under -DDP_SANITIZE=ON memory errors abort the run), hangs (a decode over 1 s) and wrong
-// accepts (a file that differs from its seed but decodes). Exit status 1 unless all are 0.
+//   dp_fuzz [--reseal] <iterations> <seed.dp>...
+// Mutates the seeds (bit flips, byte overwrites, truncation, insertion, deletion; see
+// tests/dp_mutations.h) and decodes each result. Reports crashes (any exception other than
+// InputError; under -DDP_SANITIZE=ON memory errors abort the run), hangs (a decode over 1 s)
+// and wrong accepts (a file that differs from its seed but decodes). With --reseal every
+// checksum is rewritten after mutating, so the damage reaches the record decoders; a file
+// that then decodes is counted as decoded (its values passed every check), not as wrong.
+// Exit status 1 unless crashes, hangs and wrong accepts are all 0.
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -12,51 +15,31 @@
 #include <string>
 #include <vector>
 
+#include "../tests/dp_mutations.h"
 #include "dp_file.h"
 #include "input_error.h"
 
-namespace {
-
-std::string mutate(const std::string& seed, std::mt19937_64& rng) {
-  std::string s = seed;
-  const int edits = 1 + int(rng() % 4);
-  for (int e = 0; e < edits && !s.empty(); ++e) {
-    const size_t at = rng() % s.size();
-    switch (rng() % 6) {
-      case 0: s[at] = char(s[at] ^ (1 << (rng() % 8))); break;
-      case 1: s[at] = char(rng()); break;
-      case 2: s.resize(at); break;
-      case 3: s.insert(at, 1 + rng() % 8, char(rng())); break;
-      case 4: s.erase(at, 1 + rng() % 16); break;
-      default: {  // overwrite a 32-bit field with an extreme value
-        const uint32_t v = rng() % 2 ? 0xFFFFFFFFu : uint32_t(rng() % 70000);
-        for (int k = 0; k < 4 && at + k < s.size(); ++k) s[at + k] = char(v >> (8 * k));
-      }
-    }
-  }
-  return s;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: dp_fuzz <iterations> <seed.dp>...\n");
+  const bool reseal = argc > 1 && std::string(argv[1]) == "--reseal";
+  const int first = reseal ? 2 : 1;
+  if (argc < first + 2) {
+    std::fprintf(stderr, "usage: dp_fuzz [--reseal] <iterations> <seed.dp>...\n");
     return 2;
   }
-  const long iterations = std::stol(argv[1]);
+  const long iterations = std::stol(argv[first]);
   std::vector<std::string> seeds;
-  for (int i = 2; i < argc; ++i) {
+  for (int i = first + 1; i < argc; ++i) {
     std::ifstream in(argv[i], std::ios::binary);
     seeds.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     dp::read_dp_file(seeds.back(), argv[i]);  // every seed must be valid
   }
   std::mt19937_64 rng(20031);
-  long crashes = 0, hangs = 0, wrong_accepts = 0, refused = 0, unchanged = 0;
+  long crashes = 0, hangs = 0, wrong_accepts = 0, decoded = 0, refused = 0, unchanged = 0;
   double worst_ms = 0;
   for (long i = 0; i < iterations; ++i) {
     const std::string& seed = seeds[size_t(i) % seeds.size()];
-    const std::string file = mutate(seed, rng);
+    std::string file = dp::mutate_dp_bytes(seed, rng);
+    if (reseal) dp::reseal_dp_checksums(file);
     if (file == seed) {
       ++unchanged;
       continue;
@@ -64,7 +47,7 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       dp::read_dp_file(file, "fuzz.dp");
-      ++wrong_accepts;
+      ++(reseal ? decoded : wrong_accepts);
     } catch (const dp::InputError&) {
       ++refused;
     } catch (const std::exception& e) {
@@ -75,7 +58,8 @@ int main(int argc, char** argv) {
     worst_ms = std::max(worst_ms, ms);
     hangs += ms > 1000.0;
   }
-  std::printf("C++ decoder: %ld mutated files (%ld mutations left a seed unchanged): refused %ld, crashes %ld, hangs %ld, wrong accepts %ld, slowest %.1f ms\n",
-              iterations - unchanged, unchanged, refused, crashes, hangs, wrong_accepts, worst_ms);
+  std::printf("C++ decoder%s: %ld mutated files (%ld mutations left a seed unchanged): refused %ld, decoded %ld, crashes %ld, hangs %ld, wrong accepts %ld, slowest %.1f ms\n",
+              reseal ? " (checksums resealed)" : "", iterations - unchanged, unchanged, refused, decoded, crashes, hangs,
+              wrong_accepts, worst_ms);
   return crashes || hangs || wrong_accepts ? 1 : 0;
 }

@@ -1,7 +1,7 @@
 // Native twin of `diffpoints build` for benchmarks: the same pipeline without WebAssembly,
 // so one run can report native and WASM times side by side.
 //   dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--raw]
-//             [--levels N] [--holes]
+//             [--compress] [--levels N] [--holes]
 // Prints the build report as one JSON line, with "cpu_ms": the process's CPU time up to the end
 // of the build and encode (what a busy host inflates far less than wall time). --holes adds "uncovered": per level (one for a
 // flat build) the dense true-surface samples no rectangle covers (coverage.h), of "dense".
@@ -43,16 +43,17 @@ std::vector<dp::OrientedPoint> dense_samples(const std::string& bytes, const std
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw] [--levels N] [--holes]\n");
+    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw] [--compress] [--levels N] [--holes]\n");
     return 2;
   }
   dp::BuildOptions options;
   std::string model = argv[1], out;
-  bool raw = false, holes = false;
+  bool raw = false, compress = false, holes = false;
   for (int i = 2; i < argc; ++i) {
     const std::string flag = argv[i];
     // Switches first; every other flag takes the next argument as its value.
     if (flag == "--raw") raw = true;
+    else if (flag == "--compress") compress = true;
     else if (flag == "--no-simplify") options.simplify = false;
     else if (flag == "--fit") options.fit = true;
     else if (flag == "--holes") holes = true;
@@ -85,10 +86,11 @@ int main(int argc, char** argv) {
   try {
     dp::BuildResult result = dp::build_differential_points(bytes, model, options);
     size_t nodes = 0;
-    const std::vector<uint8_t> file =
-        dp::encode_build_file(result, raw ? dp::DpEncoding::Raw : dp::DpEncoding::Packed, &nodes);
+    const dp::DpEncoding encoding =
+        raw ? dp::DpEncoding::Raw : compress ? dp::DpEncoding::Compressed : dp::DpEncoding::Packed;
+    const std::vector<uint8_t> file = dp::encode_build_file(result, encoding, &nodes);
     if (!out.empty()) std::ofstream(out, std::ios::binary).write(reinterpret_cast<const char*>(file.data()), file.size());
-    nlohmann::json report = dp::build_report_json(result, file.size(), nodes);
+    nlohmann::json report = dp::build_report_json(result, encoding, file.size(), nodes);
     timespec cpu{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
     report["cpu_ms"] = cpu.tv_sec * 1e3 + cpu.tv_nsec * 1e-6;
