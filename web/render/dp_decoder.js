@@ -1,5 +1,6 @@
-// Incremental decoder of the `.dp` file, version 1 (docs/FORMAT.md): raw (62-byte records)
-// and packed (13-byte records, SPEC §6) encodings. Dependency-free; browsers and node.
+// Incremental decoder of the `.dp` file, version 1 (docs/FORMAT.md): raw (62-byte records),
+// packed (13-byte records, SPEC §6) and compressed (chunks entropy coded, dp_compressed.js)
+// encodings. Dependency-free; browsers and node.
 //
 //   const dec = new DPDecoder({ totalBytes });          // totalBytes optional
 //   for (const chunk of dec.feed(bytes)) draw(chunk);   // chunks as they complete
@@ -9,12 +10,15 @@
 // outside the bytes it holds: a chunk is decoded only once all of its declared bytes are
 // present, and every field is bounds-checked against that declaration.
 
+import { ENCODING_COMPRESSED, compressedMaxPayload, compressedMinPayload, decodeCompressedChunk } from './dp_compressed.js';
+
 export const DP_MAGIC = 'DPTS';
 export const DP_HEADER_BYTES = 64; // fixed part; then 6 bytes a material, then a CRC-32
 export const DP_CHUNK_HEADER_BYTES = 20; // 16 bytes of fields + CRC-32 of them and the payload
 export const DP_MAX_CHUNK = 4096;
 export const ENCODING_RAW = 0;
 export const ENCODING_PACKED = 1;
+export { ENCODING_COMPRESSED };
 export const DP_RECORD_BYTES = 63; // raw: 62 bytes + size tag
 export const DP_RECORD_BYTES_SIZED = 71; // raw: + two f32 half-extents
 export const DP_PACKED_BYTES = 13; // packed record (+ 1 or 2 size bytes on meshes and fitted files)
@@ -91,8 +95,10 @@ export function dpValueProblem(o, k, h) {
     const x = o.position[3 * k + c];
     if (!(x >= h.bboxMin[c] - slack && x <= h.bboxMax[c] + slack)) return 'position outside the bounding box';
   }
-  const [ux, uy, uz] = o.u.subarray(3 * k, 3 * k + 3), [vx, vy, vz] = o.v.subarray(3 * k, 3 * k + 3);
-  const [nx, ny, nz] = o.n.subarray(3 * k, 3 * k + 3);
+  // indexed, not destructured subarrays: this runs for every DP a decoder reads
+  const i = 3 * k;
+  const ux = o.u[i], uy = o.u[i + 1], uz = o.u[i + 2], vx = o.v[i], vy = o.v[i + 1], vz = o.v[i + 2];
+  const nx = o.n[i], ny = o.n[i + 1], nz = o.n[i + 2];
   const handed = nx * (uy * vz - uz * vy) + ny * (uz * vx - ux * vz) + nz * (ux * vy - uy * vx);
   if (!unitish(ux, uy, uz) || !unitish(vx, vy, vz) || !unitish(nx, ny, nz) ||
       !(Math.abs(ux * vx + uy * vy + uz * vz) <= FRAME_TOLERANCE) || !(handed >= 1 - FRAME_TOLERANCE)) {
@@ -156,13 +162,15 @@ function parseHeader(view, base) {
   const version = view.getUint16(4, true);
   if (version !== 1) throw new DPFormatError(`unknown .dp version ${version}`, base + 4);
   const encoding = view.getUint8(6);
-  if (encoding !== ENCODING_RAW && encoding !== ENCODING_PACKED) throw new DPFormatError(`unknown encoding ${encoding}`, base + 6);
+  if (encoding !== ENCODING_RAW && encoding !== ENCODING_PACKED && encoding !== ENCODING_COMPRESSED) {
+    throw new DPFormatError(`unknown encoding ${encoding}`, base + 6);
+  }
   const source = view.getUint8(7);
   if (source > 1) throw new DPFormatError(`unknown source kind ${source}`, base + 7);
   const h = {
     version,
     encoding,
-    encodingName: encoding === ENCODING_RAW ? 'raw' : 'packed',
+    encodingName: ['raw', 'packed', 'compressed'][encoding],
     source: source === 0 ? 'mesh' : 'parametric',
     dpCount: view.getUint32(8, true),
     sampleCount: view.getUint32(12, true),
@@ -193,8 +201,8 @@ function parseHeader(view, base) {
     throw new DPFormatError(`header_bytes ${h.headerBytes} disagrees with material_count ${h.materialCount}`, base + 60);
   }
   if ((h.flags & ~FLAG_SIZED_RECORDS) !== 0) throw new DPFormatError(`unknown flags 0x${h.flags.toString(16)}`, base + 22);
-  if (h.flags !== 0 && (h.encoding !== ENCODING_PACKED || h.source !== 'parametric')) {
-    throw new DPFormatError('the sized-records flag is for packed parametric files', base + 22);
+  if (h.flags !== 0 && (h.encoding === ENCODING_RAW || h.source !== 'parametric')) {
+    throw new DPFormatError('the sized-records flag is for packed or compressed parametric files', base + 22);
   }
   // Mesh records always carry size bytes; fitted parametric ones when the flag says so.
   h.sizedRecords = h.source === 'mesh' || (h.flags & FLAG_SIZED_RECORDS) !== 0;
@@ -290,6 +298,7 @@ export class DPDecoder {
   _recordBounds() {
     const h = this.header;
     if (h.encoding === ENCODING_RAW) return [DP_RECORD_BYTES, DP_RECORD_BYTES_SIZED];
+    if (h.encoding === ENCODING_COMPRESSED) return [1 / 8, 0]; // a bit a DP; payloads: compressedMaxPayload
     return h.sizedRecords ? [DP_PACKED_BYTES + 1, DP_PACKED_BYTES + 2] : [DP_PACKED_BYTES, DP_PACKED_BYTES];
   }
 
@@ -322,7 +331,7 @@ export class DPDecoder {
         const [minRec] = this._recordBounds();
         this.header = null;
         if (this.totalBytes !== undefined) {
-          const least = h.headerBytes + h.chunkCount * (DP_CHUNK_HEADER_BYTES + 1) + h.dpCount * minRec;
+          const least = h.headerBytes + h.chunkCount * (DP_CHUNK_HEADER_BYTES + 1) + Math.ceil(h.dpCount * minRec);
           if (least > this.totalBytes) {
             throw new DPFormatError(`the header's counts need at least ${least} bytes, the file has ${this.totalBytes}`, 8);
           }
@@ -355,8 +364,11 @@ export class DPDecoder {
       if (count === 0 || count > DP_MAX_CHUNK) throw new DPFormatError(`chunk ${c} holds ${count} DPs (must be 1..${DP_MAX_CHUNK})`, base + 4);
       if (this._dpsDone + count > h.dpCount) throw new DPFormatError(`chunk ${c} exceeds dp_count ${h.dpCount}`, base + 4);
       const [minRec, maxRec] = this._recordBounds();
-      const minPayload = 1 + (count > 1 ? 1 + Math.ceil(count / 8) : 0) + count * minRec;
-      const maxPayload = 1 + 5 + Math.max((count - 1) * 5, Math.ceil((h.sampleCount - firstSrc) / 8)) + count * maxRec;
+      const compressed = h.encoding === ENCODING_COMPRESSED;
+      const minPayload = compressed ? compressedMinPayload(count) : 1 + (count > 1 ? 1 + Math.ceil(count / 8) : 0) + count * minRec;
+      const maxPayload = compressed
+        ? compressedMaxPayload(count)
+        : 1 + 5 + Math.max((count - 1) * 5, Math.ceil((h.sampleCount - firstSrc) / 8)) + count * maxRec;
       if (payload < minPayload || payload > maxPayload) {
         throw new DPFormatError(`chunk ${c}: payload_bytes ${payload} impossible for ${count} DPs`, base);
       }
@@ -392,6 +404,7 @@ export class DPDecoder {
     if (firstSrc <= last) throw new DPFormatError(`source index ${firstSrc} does not increase`, base + 12);
     if (firstSrc >= h.sampleCount) throw new DPFormatError(`source index ${firstSrc} >= sample_count ${h.sampleCount}`, base + 12);
     src[0] = firstSrc;
+    if (h.encoding === ENCODING_COMPRESSED) return this._compressedChunk(view, base, payload, count, material, firstSrc, src);
     const varint = (what) => {
       let x = 0, shift = 0;
       const at = p;
@@ -438,7 +451,15 @@ export class DPDecoder {
     }
     this._lastSrc.set(material, src[count - 1]);
 
-    const out = {
+    const out = this._chunkArrays(count, src, material);
+    if (h.encoding === ENCODING_RAW) p = this._rawRecords(view, base, p, end, out);
+    else p = this._packedRecords(view, base, p, end, out, h.materials[material]);
+    if (p !== end) throw new DPFormatError(`chunk payload_bytes ${payload} disagrees with its contents (${p - DP_CHUNK_HEADER_BYTES} bytes used)`, base);
+    return out;
+  }
+
+  _chunkArrays(count, src, material) {
+    return {
       index: this._chunksDone,
       first: this._dpsDone, // index of the chunk's first DP in the file
       count, src, material: material === NO_MATERIAL ? -1 : material,
@@ -447,10 +468,44 @@ export class DPDecoder {
       n: new Float32Array(3 * count), ku: new Float32Array(count), kv: new Float32Array(count),
       a: new Float32Array(count), b: new Float32Array(count), sized: new Uint8Array(count),
     };
-    if (h.encoding === ENCODING_RAW) p = this._rawRecords(view, base, p, end, out);
-    else p = this._packedRecords(view, base, p, end, out, h.materials[material]);
-    if (p !== end) throw new DPFormatError(`chunk payload_bytes ${payload} disagrees with its contents (${p - DP_CHUNK_HEADER_BYTES} bytes used)`, base);
-    return out;
+  }
+
+  // A compressed chunk (dp_compressed.js) decodes to the packed record's values and size
+  // codes; sizes, colours and checks are then as for packed records.
+  _compressedChunk(view, base, payload, count, material, firstSrc, src) {
+    const h = this.header;
+    const o = this._chunkArrays(count, src, material);
+    const w = new Uint8Array(count), hb = new Uint8Array(count);
+    const start = view.byteOffset + DP_CHUNK_HEADER_BYTES;
+    const bytes = new Uint8Array(view.buffer, start, payload);
+    decodeCompressedChunk(bytes, 0, payload, count, firstSrc, h, o, w, hb, (at, message) => {
+      throw new DPFormatError(`chunk ${o.index}: ${message}`, base + DP_CHUNK_HEADER_BYTES + at);
+    });
+    const mat = h.materials[material];
+    for (let k = 0; k < count; k++) {
+      this._sizeAndColour(o, k, w[k], hb[k], mat);
+      this._checkValues(o, k, base + DP_CHUNK_HEADER_BYTES);
+    }
+    this._lastSrc.set(material, src[count - 1]);
+    return o;
+  }
+
+  // The packed size bytes (w = 0: the eps/delta rectangle) and the material's colours.
+  _sizeAndColour(o, k, w, hb, mat) {
+    const h = this.header;
+    for (let c = 0; c < 3; c++) {
+      o.diffuse[3 * k + c] = mat.diffuse[c];
+      o.specular[3 * k + c] = mat.specular[c];
+    }
+    if (w === 0) {
+      const [aa, bb] = rectangleFromCurvature(o.ku[k], o.kv[k], h.eps, h.delta);
+      o.a[k] = aa;
+      o.b[k] = bb;
+    } else {
+      o.a[k] = decodeExtent(w, h.delta);
+      o.b[k] = decodeExtent(hb, h.delta);
+      o.sized[k] = 1;
+    }
   }
 
   _rawRecords(view, base, p, end, o) {
@@ -501,11 +556,7 @@ export class DPDecoder {
     for (let k = 0; k < o.count; k++) {
       const start = p;
       if (p + DP_PACKED_BYTES + (sized ? 1 : 0) > end) throw new DPFormatError(`chunk ends inside DP record ${k}`, base + p);
-      for (let c = 0; c < 3; c++) {
-        o.position[3 * k + c] = h.bboxMin[c] + (view.getUint16(p + 2 * c, true) / 65535) * ext[c];
-        o.diffuse[3 * k + c] = mat.diffuse[c];
-        o.specular[3 * k + c] = mat.specular[c];
-      }
+      for (let c = 0; c < 3; c++) o.position[3 * k + c] = h.bboxMin[c] + (view.getUint16(p + 2 * c, true) / 65535) * ext[c];
       const u = decodeOctahedral(view.getUint16(p + 6, true));
       const v = decodeAngleAbout(u, view.getUint16(p + 8, true));
       const n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
@@ -518,19 +569,14 @@ export class DPDecoder {
       o.kv[k] = rho * ku;
       p += DP_PACKED_BYTES;
       const w = sized ? view.getUint8(p++) : 0;
-      if (w === 0) {
-        const [aa, bb] = rectangleFromCurvature(o.ku[k], o.kv[k], h.eps, h.delta);
-        o.a[k] = aa;
-        o.b[k] = bb;
-      } else {
+      let hb = 0;
+      if (w !== 0) {
         if (p >= end) throw new DPFormatError(`chunk ends inside DP record ${k}`, base + p);
-        const hb = view.getUint8(p);
+        hb = view.getUint8(p);
         if (hb === 0) throw new DPFormatError('enlarged DP with a zero height byte', base + p);
         p++;
-        o.a[k] = decodeExtent(w, h.delta);
-        o.b[k] = decodeExtent(hb, h.delta);
-        o.sized[k] = 1;
       }
+      this._sizeAndColour(o, k, w, hb, mat);
       this._checkValues(o, k, base + start);
     }
     return p;
