@@ -1,6 +1,7 @@
 // `diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N]
-//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--json]`
-// Writes the packed 13-byte encoding, or with --raw the 62-byte records (docs/FORMAT.md).
+//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--json]`
+// Writes the packed 13-byte encoding, with --raw the 62-byte records, with --compress the
+// entropy-coded chunks (docs/FORMAT.md).
 import { writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
@@ -8,7 +9,7 @@ import { callCore } from './core_node.js';
 import { UsageError, readInput, parseNumber } from './args.js';
 
 export const buildUsage =
-  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw] [--levels N] [--json]';
+  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--json]';
 
 export async function buildCommand(argv) {
   const { values, positionals } = parseArgs({
@@ -24,13 +25,15 @@ export async function buildCommand(argv) {
       fit: { type: 'boolean', default: false },
       neighbours: { type: 'string' },
       raw: { type: 'boolean', default: false },
+      compress: { type: 'boolean', default: false },
       levels: { type: 'string' },
       json: { type: 'boolean', default: false },
     },
   });
   if (positionals.length !== 1) throw new UsageError(buildUsage);
   const model = positionals[0];
-  const options = { raw: values.raw, simplify: !values['no-simplify'], fit: values.fit };
+  if (values.raw && values.compress) throw new UsageError('--raw and --compress are two encodings: give one');
+  const options = { raw: values.raw, compress: values.compress, simplify: !values['no-simplify'], fit: values.fit };
   if (values.neighbours !== undefined) {
     if (!['8', '24'].includes(values.neighbours)) throw new UsageError(`--neighbours must be 8 or 24, got '${values.neighbours}'`);
     options.neighbours = Number(values.neighbours);

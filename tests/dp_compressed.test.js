@@ -1,0 +1,105 @@
+// The compressed encoding (docs/FORMAT.md "Compressed chunk") through the node core and the
+// JS decoder (web/render/dp_compressed.js): the core's compressed files decode in JS to what
+// the C++ decoder gives, within the bounds of the same build written raw (exact f32 values),
+// and a file cut short streams every chunk that has arrived whole.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import path from 'node:path';
+import { callCore } from '../cli/core_node.js';
+import { DPDecoder, DPFormatError, decodeDP } from '../web/render/dp_decoder.js';
+import { models, run, tempDir } from './cli_helpers.js';
+
+const DEG = 180 / Math.PI;
+const build = async (model, options) => {
+  const r = await callCore('build', readFileSync(path.join(models, model)), model, options, undefined);
+  return { file: new Uint8Array(r.file), report: JSON.parse(r.report) };
+};
+const angle = (a, i, b, j, axis) => {
+  const dot = a[3 * i] * b[3 * j] + a[3 * i + 1] * b[3 * j + 1] + a[3 * i + 2] * b[3 * j + 2];
+  return Math.acos(Math.min(1, axis ? Math.abs(dot) : dot)) * DEG;
+};
+
+// A fitted parametric build (sized records) and a mesh, both several chunks or materials.
+const cases = [
+  ['teapot.bpt', { grid: 20, fit: true }],
+  ['spot.obj', { fit: true }],
+];
+
+for (const [model, options] of cases) {
+  test(`${model}: compressed decodes within the bounds of the raw build, as the C++ decoder does`, async () => {
+    const raw = await build(model, { ...options, raw: true });
+    const packed = await build(model, options);
+    const compressed = await build(model, { ...options, compress: true });
+    assert.equal(compressed.report.encoding, 'compressed');
+    assert.equal(packed.report.encoding, 'packed');
+    assert.ok(compressed.report.bytes < 0.8 * packed.report.bytes, `${compressed.report.bytes} vs ${packed.report.bytes} bytes`);
+    const { header, dps } = decodeDP(compressed.file);
+    assert.equal(header.encodingName, 'compressed');
+    const exact = decodeDP(raw.file).dps;
+    assert.equal(dps.count, exact.count);
+    const at = new Map(Array.from(exact.src, (s, i) => [s, i]));
+    const step = [0, 1, 2].map((c) => (header.bboxMax[c] - header.bboxMin[c]) / 65535);
+    let worst = { position: 0, u: 0, n: 0, ku: 0 };
+    for (let i = 0; i < dps.count; i++) {
+      const j = at.get(dps.src[i]);
+      assert.ok(j !== undefined, `DP ${i}: source ${dps.src[i]} is not in the raw file`);
+      for (let c = 0; c < 3; c++) {
+        if (step[c] > 0) worst.position = Math.max(worst.position, Math.abs(dps.position[3 * i + c] - exact.position[3 * j + c]) / step[c]);
+      }
+      worst.u = Math.max(worst.u, angle(dps.u, i, exact.u, j, true));
+      worst.n = Math.max(worst.n, angle(dps.n, i, exact.n, j, false));
+      if (exact.ku[j] !== 0) worst.ku = Math.max(worst.ku, Math.abs(dps.ku[i] - exact.ku[j]) / Math.abs(exact.ku[j]));
+    }
+    // f32 outputs: a little slack on top of the coding's bounds
+    assert.ok(worst.position <= 0.5 + 1e-3, `position ${worst.position} steps`);
+    assert.ok(worst.u <= 0.6 + 0.01 && worst.n <= 0.6 + 0.01, `u ${worst.u}°, n ${worst.n}°`);
+    assert.ok(worst.ku <= 1e-3 + 1e-6, `ku ${worst.ku}`);
+
+    const cpp = (await callCore('inspect', compressed.file, model, true)).points.trim().split('\n').map((l) => JSON.parse(l));
+    assert.equal(cpp.length, dps.count);
+    cpp.forEach((p, i) => {
+      for (const [key, field] of [['x', 'position'], ['u', 'u'], ['v', 'v'], ['n', 'n']]) {
+        for (let k = 0; k < 3; k++) {
+          assert.ok(Math.abs(dps[field][3 * i + k] - p[key][k]) <= 2e-6 * Math.max(1, Math.abs(p[key][k])), `${key} of DP ${i}`);
+        }
+      }
+      for (const key of ['ku', 'kv', 'a', 'b']) assert.ok(Math.abs(dps[key][i] - p[key]) <= 2e-6 * Math.max(1, Math.abs(p[key])), `${key} of DP ${i}`);
+      assert.equal(dps.sized[i], p.sized ? 1 : 0);
+    });
+  });
+}
+
+test('a compressed file cut short streams every whole chunk, with the values of the whole file', async () => {
+  const { file } = await build('teapot.bpt', { grid: 20, simplify: false, compress: true });
+  const whole = new DPDecoder({ totalBytes: file.length }).feed(file);
+  assert.ok(whole.length >= 3, `${whole.length} chunks`);
+  const ends = [];
+  let at = new DataView(file.buffer, file.byteOffset).getUint32(60, true);
+  for (let c = 0; c < whole.length; c++) {
+    at += 20 + new DataView(file.buffer, file.byteOffset).getUint32(at, true);
+    ends.push(at);
+  }
+  for (const cut of [ends[0] - 1, ends[0], ends[1] + 7, ends[whole.length - 2]]) {
+    const dec = new DPDecoder();
+    const got = dec.feed(file.subarray(0, cut));
+    const expect = ends.filter((e) => e <= cut).length;
+    assert.equal(got.length, expect, `cut at ${cut}`);
+    got.forEach((c, k) => {
+      for (const field of ['src', 'position', 'u', 'v', 'n', 'ku', 'kv', 'a', 'b']) assert.deepEqual(c[field], whole[k][field]);
+    });
+    assert.throws(() => dec.end(), (e) => e instanceof DPFormatError && /truncated/.test(e.message));
+  }
+});
+
+test('build --compress writes a compressed file; --raw with --compress is refused', () => {
+  const dir = tempDir();
+  const out = path.join(dir, 'spot.dp');
+  const r = run(['build', path.join(models, 'spot.obj'), '--compress', '-o', out, '--json']);
+  assert.equal(r.code, 0, r.stderr);
+  assert.equal(JSON.parse(r.stdout).encoding, 'compressed');
+  assert.equal(decodeDP(readFileSync(out)).header.encodingName, 'compressed');
+  const both = run(['build', path.join(models, 'spot.obj'), '--compress', '--raw', '-o', out]);
+  assert.notEqual(both.code, 0);
+  assert.match(both.stderr, /--raw and --compress/);
+});
