@@ -2,13 +2,17 @@
 // Seeded mutation fuzzer for the JS .dp decoder (web/render/dp_decoder.js), the same
 // mutations as wasm/tools/dp_fuzz.cpp: crashes (any error other than DPFormatError), hangs
 // (a decode over 1 s) and wrong accepts (a file that differs from its seed but decodes).
-//   node bench/fuzz_js_decoder.js <iterations> <seed.dp>...
+// With --reseal every checksum is rewritten after mutating (wasm/tests/dp_mutations.h), so
+// the damage reaches the record decoders; a file that then decodes counts as decoded.
+//   node bench/fuzz_js_decoder.js [--reseal] <iterations> <seed.dp>...
 import { readFileSync } from 'node:fs';
-import { decodeDP, DPFormatError } from '../web/render/dp_decoder.js';
+import { crc32, decodeDP, DPFormatError } from '../web/render/dp_decoder.js';
 
-const [iterations, ...files] = process.argv.slice(2);
+const args = process.argv.slice(2);
+const reseal = args[0] === '--reseal';
+const [iterations, ...files] = reseal ? args.slice(1) : args;
 if (!iterations || !files.length) {
-  console.error('usage: node bench/fuzz_js_decoder.js <iterations> <seed.dp>...');
+  console.error('usage: node bench/fuzz_js_decoder.js [--reseal] <iterations> <seed.dp>...');
   process.exit(2);
 }
 const seeds = files.map((f) => new Uint8Array(readFileSync(f)));
@@ -40,16 +44,33 @@ function mutate(seed) {
   return Uint8Array.from(s);
 }
 
+// The header's checksum and each chunk's, as far as the sizes still lead from chunk to chunk.
+function resealChecksums(s) {
+  if (s.length < 64) return;
+  const view = new DataView(s.buffer, s.byteOffset, s.length);
+  const header = view.getUint32(60, true);
+  if (header < 8 || header > s.length) return;
+  view.setUint32(header - 4, crc32(s, 0, header - 4), true);
+  for (let at = header; at + 20 <= s.length;) {
+    const payload = view.getUint32(at, true);
+    if (at + 20 + payload > s.length) return;
+    view.setUint32(at + 16, crc32(s, at + 20, at + 20 + payload, crc32(s, at, at + 16)), true);
+    at += 20 + payload;
+  }
+}
+
 const same = (a, b) => a.length === b.length && a.every((x, i) => x === b[i]);
-let crashes = 0, hangs = 0, wrongAccepts = 0, refused = 0, unchanged = 0, slowest = 0;
+let crashes = 0, hangs = 0, wrongAccepts = 0, decoded = 0, refused = 0, unchanged = 0, slowest = 0;
 for (let i = 0; i < Number(iterations); i++) {
   const seed = seeds[i % seeds.length];
   const file = mutate(seed);
+  if (reseal) resealChecksums(file);
   if (same(file, seed)) { unchanged++; continue; }
   const t0 = performance.now();
   try {
     decodeDP(file);
-    wrongAccepts++;
+    if (reseal) decoded++;
+    else wrongAccepts++;
   } catch (e) {
     if (e instanceof DPFormatError) refused++;
     else { crashes++; console.error(`iteration ${i}: ${e.stack}`); }
@@ -58,5 +79,5 @@ for (let i = 0; i < Number(iterations); i++) {
   slowest = Math.max(slowest, ms);
   if (ms > 1000) hangs++;
 }
-console.log(`JS decoder: ${Number(iterations) - unchanged} mutated files (${unchanged} mutations left a seed unchanged): refused ${refused}, crashes ${crashes}, hangs ${hangs}, wrong accepts ${wrongAccepts}, slowest ${slowest.toFixed(1)} ms`);
+console.log(`JS decoder${reseal ? ' (checksums resealed)' : ''}: ${Number(iterations) - unchanged} mutated files (${unchanged} mutations left a seed unchanged): refused ${refused}, decoded ${decoded}, crashes ${crashes}, hangs ${hangs}, wrong accepts ${wrongAccepts}, slowest ${slowest.toFixed(1)} ms`);
 process.exitCode = crashes || hangs || wrongAccepts ? 1 : 0;

@@ -24,13 +24,13 @@ function near(actual, want, what) {
   assert.ok(Math.abs(actual - want) <= tol, `${what}: ${actual} vs ${want}`);
 }
 
-test('the vectors cover both encodings, both source kinds and fitted parametric sizes', () => {
+test('the vectors cover the three encodings, both source kinds and fitted parametric sizes', () => {
   const kinds = new Set(vectors.map((f) => { const { header } = expected(f); return `${header.encoding}/${header.source}`; }));
-  assert.deepEqual([...kinds].sort(), ['packed/mesh', 'packed/parametric', 'raw/mesh', 'raw/parametric']);
+  assert.deepEqual([...kinds].sort(), ['compressed/mesh', 'compressed/parametric', 'packed/mesh', 'packed/parametric', 'raw/mesh', 'raw/parametric']);
   const fitted = vectors.filter((f) => expected(f).header.flags === 1);
-  assert.deepEqual(fitted, ['teapot_grid4_fit_packed.dp']);
-  // its records carry sizes: some DPs shrunk below their eps/delta rectangles
-  assert.ok(expected(fitted[0]).points.some((p) => p.sized), 'a fitted DP with a stored size');
+  assert.deepEqual(fitted, ['teapot_grid4_fit_compressed.dp', 'teapot_grid4_fit_packed.dp']);
+  // their records carry sizes: some DPs shrunk below their eps/delta rectangles
+  for (const f of fitted) assert.ok(expected(f).points.some((p) => p.sized), `${f}: a fitted DP with a stored size`);
 });
 
 for (const file of vectors) {
