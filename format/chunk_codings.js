@@ -9,11 +9,13 @@
 //                                        DP k is whole }
 // chunk = { payload, count, material, firstSrc } from the chunk's header. Another coding
 // is one module and one entry here; the header refuses encodings that have none.
-import { ENCODING_PACKED, ENCODING_RAW } from './dp_constants.js';
+import { ENCODING_COMPRESSED, ENCODING_PACKED, ENCODING_RAW } from './dp_constants.js';
+import { compressedCoding } from './compressed_records.js';
 import { packedCoding } from './packed_records.js';
 import { rawCoding } from './raw_records.js';
 
 export const CHUNK_CODINGS = {
   [ENCODING_RAW]: rawCoding,
   [ENCODING_PACKED]: packedCoding,
+  [ENCODING_COMPRESSED]: compressedCoding,
 };

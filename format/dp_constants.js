@@ -10,6 +10,7 @@ export const DP_CHUNK_HEADER_BYTES = 20; // 16 bytes of fields + CRC-32 of them 
 export const DP_MAX_CHUNK = 4096;
 export const ENCODING_RAW = 0;
 export const ENCODING_PACKED = 1;
+export const ENCODING_COMPRESSED = 2;
 export const DP_RECORD_BYTES = 63; // raw: 62 bytes + size tag
 export const DP_RECORD_BYTES_SIZED = 71; // raw: + two f32 half-extents
 export const DP_PACKED_BYTES = 13; // packed record (+ 1 or 2 size bytes on meshes and fitted files)

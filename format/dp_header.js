@@ -2,7 +2,7 @@
 // and version 1's whole header (those bytes, the material table, the checksum).
 import { CHUNK_CODINGS } from './chunk_codings.js';
 import {
-  DP_HEADER_BYTES, DP_MATERIAL_BYTES, DP_MAX_CHUNK, DP_MAX_MATERIALS, ENCODING_PACKED, FLAG_SIZED_RECORDS,
+  DP_HEADER_BYTES, DP_MATERIAL_BYTES, DP_MAX_CHUNK, DP_MAX_MATERIALS, ENCODING_RAW, FLAG_SIZED_RECORDS,
 } from './dp_constants.js';
 import { DPFormatError } from './dp_format_error.js';
 import { headerValueProblem } from './dp_value_checks.js';
@@ -44,8 +44,8 @@ export function fixedHeader(view, base) {
     throw new DPFormatError(`material_count ${h.materialCount} must be 0 in the ${coding.name} encoding`, base + 56);
   }
   if ((h.flags & ~FLAG_SIZED_RECORDS) !== 0) throw new DPFormatError(`unknown flags 0x${h.flags.toString(16)}`, base + 22);
-  if (h.flags !== 0 && (encoding !== ENCODING_PACKED || h.source !== 'parametric')) {
-    throw new DPFormatError('the sized-records flag is for packed parametric files', base + 22);
+  if (h.flags !== 0 && (encoding === ENCODING_RAW || h.source !== 'parametric')) {
+    throw new DPFormatError('the sized-records flag is for packed or compressed parametric files', base + 22);
   }
   // Mesh records always carry size bytes; fitted parametric ones when the flag says so.
   h.sizedRecords = h.source === 'mesh' || (h.flags & FLAG_SIZED_RECORDS) !== 0;

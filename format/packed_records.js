@@ -10,11 +10,8 @@ function readPackedRecord(r, o, k, h, material) {
   const view = r.view, p = r.p;
   const sized = h.sizedRecords;
   if (p + DP_PACKED_BYTES + (sized ? 1 : 0) > r.end) throw r.error(`chunk ends inside DP record ${k}`);
-  const mat = h.materials[material];
   for (let c = 0; c < 3; c++) {
     o.position[3 * k + c] = h.bboxMin[c] + (view.getUint16(p + 2 * c, true) / 65535) * (h.bboxMax[c] - h.bboxMin[c]);
-    o.diffuse[3 * k + c] = mat.diffuse[c];
-    o.specular[3 * k + c] = mat.specular[c];
   }
   const u = decodeOctahedral(view.getUint16(p + 6, true));
   const v = decodeAngleAbout(u, view.getUint16(p + 8, true));
@@ -26,14 +23,29 @@ function readPackedRecord(r, o, k, h, material) {
   o.kv[k] = unorm8(view.getUint8(p + 12)) * ku;
   r.p += DP_PACKED_BYTES;
   const w = sized ? view.getUint8(r.p++) : 0;
+  let hb = 0;
+  if (w !== 0) {
+    if (r.p >= r.end) throw r.error(`chunk ends inside DP record ${k}`);
+    hb = view.getUint8(r.p);
+    if (hb === 0) throw r.error('enlarged DP with a zero height byte');
+    r.p++;
+  }
+  sizeAndColour(o, k, w, hb, h, h.materials[material]);
+}
+
+/**
+ * DP k's rectangle from its size bytes (w = 0: the eps/delta rectangle of its curvatures,
+ * SPEC §1; else width and height codes) and its material's colours. Packed and compressed.
+ */
+export function sizeAndColour(o, k, w, hb, h, mat) {
+  for (let c = 0; c < 3; c++) {
+    o.diffuse[3 * k + c] = mat.diffuse[c];
+    o.specular[3 * k + c] = mat.specular[c];
+  }
   if (w === 0) {
     [o.a[k], o.b[k]] = rectangleFromCurvature(o.ku[k], o.kv[k], h.eps, h.delta);
     return;
   }
-  if (r.p >= r.end) throw r.error(`chunk ends inside DP record ${k}`);
-  const hb = view.getUint8(r.p);
-  if (hb === 0) throw r.error('enlarged DP with a zero height byte');
-  r.p++;
   o.a[k] = decodeExtent(w, h.delta);
   o.b[k] = decodeExtent(hb, h.delta);
   o.sized[k] = 1;
