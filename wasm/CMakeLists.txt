@@ -51,10 +51,14 @@ if(EMSCRIPTEN)
 endif()
 
 file(GLOB_RECURSE OPENMESH_CORE_SOURCES "${OPENMESH_SRC}/src/OpenMesh/Core/*.cc")
+# Its IO (16 of its 25 files, readers and writers) is not ours to use: the core reads every
+# format itself (mesh_reader.cpp); leaving it out saves most of OpenMesh's compile in each of
+# the four builds (native, ASan, web, threaded node).
+list(FILTER OPENMESH_CORE_SOURCES EXCLUDE REGEX "/Core/IO/")
 file(GLOB DP_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-# The core library `name` over OpenMesh's Core (BSD-3, static, with OM_STATIC_BUILD so its IO
-# readers register themselves) built as `openmesh`, both compiled with the flags that follow
-# (the threaded WebAssembly flavour needs every object built with -pthread).
+# The core library `name` over OpenMesh's Core (BSD-3, static) built as `openmesh`, both
+# compiled with the flags that follow (the threaded WebAssembly flavour needs every object
+# built with -pthread).
 function(dp_core_library name openmesh)
   add_library(${openmesh} STATIC ${OPENMESH_CORE_SOURCES})
   target_include_directories(${openmesh} SYSTEM PUBLIC "${OPENMESH_SRC}/src")
