@@ -31,8 +31,9 @@ add_library(third_party_headers INTERFACE)
 target_include_directories(third_party_headers SYSTEM INTERFACE "${DP_HEADERS}")
 
 option(DP_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# -O1 (after the build type's -O2): what AddressSanitizer's docs advise, and a faster compile.
 if(DP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
