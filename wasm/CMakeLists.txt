@@ -31,9 +31,10 @@ add_library(third_party_headers INTERFACE)
 target_include_directories(third_party_headers SYSTEM INTERFACE "${DP_HEADERS}")
 
 option(DP_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
-# -O1 (after the build type's -O2): what AddressSanitizer's docs advise, and a faster compile.
+# -O1 -g1 (after the build type's -O2 -g): what AddressSanitizer's docs advise, line tables for
+# its reports, and a compile that is much faster than with full debug information.
 if(DP_SANITIZE)
-  add_compile_options(-O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
