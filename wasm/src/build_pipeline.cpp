@@ -8,6 +8,8 @@
 #include "fit_extents.h"
 #include "input_error.h"
 #include "mesh_curvature.h"
+#include "mesh_soup.h"
+#include "mesh_tiles.h"
 #include "parametric_sampling.h"
 #include "patch_readers.h"
 #include "rectangle_size.h"
@@ -96,19 +98,27 @@ double first_step_delta(const BuildOptions& o, const std::vector<Vec3>& points, 
 }
 
 // The hierarchy from the sized samples in r.dps; its finest level becomes r.dps. Each step's
-// time is a stage of its own, "simplify_step_<j>" (step j at delta_0 · 2^j).
+// time is a stage of its own, "simplify_step_<j>" (step j at delta_0 · 2^j). With no
+// first_step, steps 0 … built.size() − 1 are made already (mesh_first_steps, their facts in
+// `built`) and r.dps are the last one's DPs.
 void simplify_hierarchy(BuildResult& r, const BuildOptions& o, const TileSimplify& first_step,
-                        const TileOptions& tiles, const CheckSamples& checks, const ProgressFn& progress) {
+                        const TileOptions& tiles, const CheckSamples& checks, const ProgressFn& progress,
+                        const std::vector<HierarchyStep>& built = {}) {
+  const size_t made = built.empty() ? 0 : built.size() - 1;  // steps before build_hierarchy's first
   std::vector<std::string> names;
   const LevelProgress step_progress = [&](size_t step, size_t steps, size_t done, size_t n) {
     if (!progress) return;
-    while (names.size() <= step) names.push_back("simplify_step_" + std::to_string(names.size()));
+    while (names.size() <= step) names.push_back("simplify_step_" + std::to_string(made + names.size()));
     progress(names[step].c_str(), done, n);
-    if (done == n) progress("simplify", step + 1, steps);
+    if (done == n) progress("simplify", made + step + 1, made + steps);
   };
   r.workers = tiles.workers;
-  r.levels = build_hierarchy(std::move(r.dps), r.eps, r.delta, r.start_doublings, o.levels, first_step,
+  r.levels = build_hierarchy(std::move(r.dps), r.eps, r.delta, r.start_doublings - int(made), o.levels, first_step,
                              kSimplifyShrink, tiles, checks, step_progress, &r.steps);
+  if (!built.empty()) {
+    r.steps[0] = built.back();
+    r.steps.insert(r.steps.begin(), built.begin(), built.end() - 1);
+  }
   r.dps = r.levels[0].dps;
   for (size_t j = 0; j < r.steps.size(); ++j)
     r.timings_ms.push_back({"simplify_step_" + std::to_string(j), r.steps[j].ms});
@@ -193,11 +203,117 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
   r.samples = samples.size();
 }
 
-// `read` makes the mesh (from a file or from arrays), filling r.mesh_report.
-template <class ReadMesh>
-void build_mesh(ReadMesh&& read, const std::string& name, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
+// Margin of a mesh tile beyond its ring, in median sample spacings: room for the quadric
+// fit's four rings around a ring vertex on irregular meshes, whose edges run to ~2 spacings.
+constexpr double kMeshTileMarginSpacings = 8.0;
+// Steps after step 0 built inside the mesh tiles: each quarters the DPs about, and after two
+// a model's DPs are a few percent of its vertices (bench/scale.js), few enough to hold whole.
+constexpr int kMeshTileLaterSteps = 1;
+// A mesh tile's side in median spacings: about 2^15 vertices where the surface crosses it
+// flat, plus its ring and margin. A tile's mesh, frames and one-ring simplification take about
+// 1.5 kB a vertex; on the 1M-vertex torus, tiles of this side peaked at 293 MB where tiles of
+// auto_tile_size (2^17 vertices) took 542 MB, for 25% more CPU time (the rings).
+constexpr double kMeshTileSide = 181.0;
+
+// A hierarchical build of a mesh too big for one tile (mesh_tiles.h): step 0 made tile by tile
+// from the repaired soup, which stands in for the mesh in every seam check; the rest of the
+// hierarchy from step 0's DPs, as build_hierarchy makes it. Returns false (nothing done) where
+// the model fits in one tile: the mesh is then made whole and built as always.
+bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOptions& o, const ProgressFn& progress,
+                         StageClock& clock, BuildResult& r) {
+  if (o.levels <= 1 || !o.simplify || o.fit) return false;
+  std::vector<uint32_t> used;
+  {
+    std::vector<char> is_used(soup.points.size(), 0);
+    for (uint32_t c : soup.corners) is_used[c] = 1;
+    for (uint32_t v = 0; v < is_used.size(); ++v)
+      if (is_used[v]) used.push_back(v);
+  }
+  auto point = [&](size_t k) {
+    const auto& p = soup.points[used[k]];
+    return Vec3(p[0], p[1], p[2]);
+  };
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (size_t k = 0; k < used.size(); ++k) {
+    lo = lo.cwiseMin(point(k));
+    hi = hi.cwiseMax(point(k));
+  }
+  const double spacing = median_spacing(used.size(), point);
+  const double delta = resolve_delta(o, lo, hi, name);
+  const int start = start_doublings(delta, spacing);
+  const double delta_0 = std::ldexp(delta, -start);
+  TileOptions tiles;
+  tiles.size = o.tile_size > 0.0 ? o.tile_size : kMeshTileSide * (spacing > 0.0 ? spacing : delta_0);
+  tiles.workers = resolve_workers(o.workers);
+  const TileGrid grid = tile_grid(lo, hi, tiles.size);
+  {
+    std::vector<char> busy(grid.count(), 0);
+    size_t n_busy = 0;
+    for (size_t k = 0; k < used.size() && n_busy < 2; ++k) {
+      char& b = busy[grid.tile_of(point(k))];
+      n_busy += !b;
+      b = 1;
+    }
+    if (n_busy < 2) return false;
+  }
+  r.bbox_min = lo;
+  r.bbox_max = hi;
+  r.delta = delta;
+  r.start_doublings = start;
+  r.samples = used.size();
+  r.mesh_report.vertices = used.size();
+  r.mesh_report.faces = soup.corners.size() / 3;
+  r.mesh_report.has_colors = !soup.colors.empty();
+  std::vector<uint32_t>().swap(used);
+  clock.lap("parse");
+  if (progress) progress("parse", 1, 1);
+
+  MeshTileOptions mo;
+  mo.eps = o.eps;
+  mo.delta = delta_0;
+  mo.steps = 1 + std::min(start, kMeshTileLaterSteps);
+  mo.shrink = kSimplifyShrink;
+  mo.taubin = o.curvature == CurvatureEstimator::Taubin;
+  mo.workers = tiles.workers;
+  MeshTileFacts facts;
+  bool flip = false;
+  const CheckSamples checks = [&](const SampleFilter& keep) { return dense_soup_samples(soup, flip, keep); };
+  TileKept first = mesh_first_steps(soup, grid, kMeshTileMarginSpacings * spacing, mo, checks,
+      [&](size_t done, size_t total) { if (progress) progress("simplify_step_0", done, total); }, facts);
+  flip = facts.flip;
+  r.mesh_report.nonmanifold_faces = facts.nonmanifold_faces;
+  note_repairs(soup, r.mesh_report);
+  if (o.reference) r.mesh_report.notes.push_back("no reference geometry: the model is built in tiles");
+  clock.lap("tiles");
+  std::vector<HierarchyStep> tile_steps(size_t(mo.steps));
+  for (size_t j = 0; j < tile_steps.size(); ++j) {
+    tile_steps[j].delta = std::ldexp(delta_0, int(j));
+    tile_steps[j].dps = facts.own_per_step[j];
+    tile_steps[j].ms = facts.ms_per_step[j];
+    tile_steps[j].tile_size = grid.size;
+    tile_steps[j].tiles.tiles = facts.step.tiles;
+  }
+  tile_steps.back().dps = first.dps.size();
+  tile_steps.back().tiles = facts.step;
+  r.dps = std::move(first.dps);
+  simplify_hierarchy(r, o, {}, tiles, checks, progress, tile_steps);
+  clock.lap("simplify");
+  r.kind = SourceKind::Mesh;
+  return true;
+}
+
+// `read` makes the soup (from a file or from arrays), unrepaired.
+template <class ReadSoup>
+void build_mesh(ReadSoup&& read, const std::string& name, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
   StageClock clock(r.timings_ms);
-  TriMesh mesh = read();
+  TriMesh mesh;
+  {
+    MeshSoup soup = read();
+    repair_soup(soup, name, r.mesh_report);
+    if (build_mesh_in_tiles(soup, name, o, progress, clock, r)) return;
+    mesh = mesh_from_repaired_soup(soup, r.mesh_report);
+    note_repairs(soup, r.mesh_report);
+  }
   orient_outward(mesh);
   if (o.reference) r.reference = mesh_reference_geometry(mesh);
   clock.lap("parse");
@@ -219,24 +335,8 @@ void build_mesh(ReadMesh&& read, const std::string& name, const BuildOptions& o,
     bounding_box(points, r.bbox_min, r.bbox_max);
     r.delta = resolve_delta(o, r.bbox_min, r.bbox_max, name);
     const double sizing_delta = first_step_delta(o, points, r, tiles);
-    const bool colours = mesh.has_vertex_colors();
     r.dps.resize(mesh.n_vertices());
-    for (auto vh : mesh.vertices()) {
-      DifferentialPoint& d = r.dps[vh.idx()];
-      d.x = points[vh.idx()];
-      d.frame = frames[vh.idx()];
-      d.src = {-1, vh.idx(), 0};
-      const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, o.eps, sizing_delta);
-      const Eigen::Vector2d edges = vertex_cell_extents(mesh, vh, d.frame);
-      // §IV-B: the smallest rectangle holding both; the file stores it where it grew.
-      d.a = std::max(bound[0], edges[0]);
-      d.b = std::max(bound[1], edges[1]);
-      d.explicit_size = edges[0] > bound[0] || edges[1] > bound[1];
-      if (colours) {
-        const auto c = mesh.color(vh);
-        d.material.diffuse = {c[0], c[1], c[2]};
-      }
-    }
+    for (auto vh : mesh.vertices()) r.dps[vh.idx()] = mesh_vertex_dp(mesh, vh, frames[vh.idx()], o.eps, sizing_delta);
   }
   clock.lap("sizing");
   if (progress) progress("sizing", r.dps.size(), r.dps.size());
@@ -272,9 +372,9 @@ BuildResult build_from_file(std::string_view bytes, const std::function<void()>&
     build_parametric(bytes, name, ext, options, progress, r);
   } else if (ext == "obj" || ext == "ply" || ext == "off" || ext == "stl") {
     build_mesh([&] {
-      TriMesh mesh = read_mesh(bytes, name, &r.mesh_report);
+      MeshSoup soup = read_mesh_soup(bytes, name);
       release();
-      return mesh;
+      return soup;
     }, name, options, progress, r);
   } else {
     throw InputError(name + ": unsupported format '." + ext +
@@ -303,7 +403,7 @@ BuildResult build_differential_points(const std::vector<float>& position, const 
   check_options(options, name);
   BuildResult r;
   r.eps = options.eps;
-  build_mesh([&] { return read_mesh_arrays(position, index, name, &r.mesh_report); }, name, options, progress, r);
+  build_mesh([&] { return read_mesh_arrays_soup(position, index, name); }, name, options, progress, r);
   if (r.dps.empty()) throw InputError(name + ": the model has no points");
   return r;
 }

@@ -43,6 +43,21 @@ std::array<Vec3, 3> face_corners(const TriMesh& mesh, TriMesh::FaceHandle fh) {
   return c;
 }
 
+// The dense samples' barycentric weights in a triangle: the centroid, then halfway from it
+// to the midpoint of each edge (e, e + 1), 5/12 on that edge's two ends.
+const std::array<Vec3, 4>& dense_weights() {
+  static const std::array<Vec3, 4> w = [] {
+    std::array<Vec3, 4> out;
+    out[0] = Vec3::Constant(1.0 / 3.0);
+    for (int e = 0; e < 3; ++e) {
+      out[e + 1] = Vec3::Constant(1.0 / 6.0);
+      out[e + 1][e] = out[e + 1][(e + 1) % 3] = 5.0 / 12.0;
+    }
+    return out;
+  }();
+  return w;
+}
+
 }  // namespace
 
 bool covers(const DifferentialPoint& p, const OrientedPoint& y, double depth) {
@@ -63,22 +78,34 @@ double cover_radius_sq(const std::vector<DifferentialPoint>& dps, double depth) 
   return std::nextafter(radius_sq, INFINITY);
 }
 
+struct CoverTest::Index {
+  DpCentreCloud cloud;
+  DpCentreTree tree;
+  explicit Index(const std::vector<DifferentialPoint>& dps)
+      : cloud{dps}, tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+    tree.buildIndex();
+  }
+};
+
+CoverTest::CoverTest(const std::vector<DifferentialPoint>& dps, double depth)
+    : dps_(dps), depth_(depth), radius_sq_(dps.empty() ? 0.0 : cover_radius_sq(dps, depth)),
+      index_(dps.empty() ? nullptr : std::make_unique<Index>(dps)) {}
+
+CoverTest::~CoverTest() = default;
+
+bool CoverTest::covered(const OrientedPoint& y) const {
+  if (!index_) return false;
+  FirstCover search(dps_, y, depth_, radius_sq_);
+  index_->tree.findNeighbors(search, y.x.data(), {});
+  return search.found();
+}
+
 std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
                                       const std::vector<OrientedPoint>& samples, double depth) {
   std::vector<size_t> out;
-  if (dps.empty()) {
-    for (size_t k = 0; k < samples.size(); ++k) out.push_back(k);
-    return out;
-  }
-  const double radius_sq = cover_radius_sq(dps, depth);
-  const DpCentreCloud cloud{dps};
-  DpCentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  for (size_t k = 0; k < samples.size(); ++k) {
-    FirstCover search(dps, samples[k], depth, radius_sq);
-    tree.findNeighbors(search, samples[k].x.data(), {});
-    if (!search.found()) out.push_back(k);
-  }
+  const CoverTest test(dps, depth);
+  for (size_t k = 0; k < samples.size(); ++k)
+    if (!test.covered(samples[k])) out.push_back(k);
   return out;
 }
 
@@ -97,7 +124,8 @@ std::vector<OrientedPoint> dense_patch_samples(const std::vector<NurbsSurface>& 
         // Parallel or vanishing derivatives: no tangent plane to orient by.
         if (!(n.norm() > 1e-12 * d.Su.norm() * d.Sv.norm())) continue;
         const double r = 0.5 * (d.Su.norm() * du + d.Sv.norm() * dv);
-        if (!keep || keep(d.S)) out.push_back({d.S, n.normalized(), r});
+        const OrientedPoint y{d.S, n.normalized(), r};
+        if (!keep || keep(y)) out.push_back(y);
       }
     }
   }
@@ -143,19 +171,30 @@ std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide si
     }
     const int opposed = (unit.dot(vertex_n[0]) < 0.0) + (unit.dot(vertex_n[1]) < 0.0) + (unit.dot(vertex_n[2]) < 0.0);
     const bool folded = side == SampleSide::kUnfolded && opposed >= 2;
-    // The sample at barycentric weights w.
-    auto sample = [&](const Vec3& w) {
+    for (const Vec3& w : dense_weights()) {
       const Vec3 x = w[0] * c[0] + w[1] * c[1] + w[2] * c[2];
-      if (keep && !keep(x)) return;
       const Vec3 shading = w[0] * vertex_n[0] + w[1] * vertex_n[1] + w[2] * vertex_n[2];
-      out.push_back({x, folded && shading.norm() > 0.0 ? Vec3(shading.normalized()) : unit});
-    };
-    sample(Vec3::Constant(1.0 / 3.0));
-    // Halfway from the centroid to the midpoint of edge (e, e + 1): 5/12 on its two ends.
-    for (int e = 0; e < 3; ++e) {
-      Vec3 w = Vec3::Constant(1.0 / 6.0);
-      w[e] = w[(e + 1) % 3] = 5.0 / 12.0;
-      sample(w);
+      const OrientedPoint y{x, folded && shading.norm() > 0.0 ? Vec3(shading.normalized()) : unit};
+      if (!keep || keep(y)) out.push_back(y);
+    }
+  }
+  return out;
+}
+
+std::vector<OrientedPoint> dense_soup_samples(const MeshSoup& soup, bool flip, const SampleFilter& keep) {
+  std::vector<OrientedPoint> out;
+  for (size_t t = 0; 3 * t < soup.corners.size(); ++t) {
+    std::array<Vec3, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const auto& p = soup.points[soup.corners[3 * t + k]];
+      c[k] = Vec3(p[0], p[1], p[2]);
+    }
+    const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+    if (!(n.norm() > 0.0)) continue;
+    const Vec3 unit = flip ? Vec3(-n.normalized()) : Vec3(n.normalized());
+    for (const Vec3& w : dense_weights()) {
+      const OrientedPoint y{w[0] * c[0] + w[1] * c[1] + w[2] * c[2], unit};
+      if (!keep || keep(y)) out.push_back(y);
     }
   }
   return out;

@@ -1,9 +1,11 @@
 // Hole-freeness without rendering: which true surface samples no DP rectangle covers.
 #pragma once
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "differential_point.h"
+#include "mesh_soup.h"
 #include "nurbs_surface.h"
 #include "triangle_mesh.h"
 
@@ -29,8 +31,24 @@ bool covers(const DifferentialPoint& p, const OrientedPoint& y, double depth = k
 // The squared distance from a DP centre beyond which no DP of `dps` covers a sample.
 double cover_radius_sq(const std::vector<DifferentialPoint>& dps, double depth = kCoverageDepth);
 
-// Which samples to make (by position): all where empty (a tile's borders, tiled_step.h).
-using SampleFilter = std::function<bool(const Vec3&)>;
+// Which samples to keep as they are made: all where empty (a tile's uncovered borders,
+// tiled_step.h, which are all a stitch needs to hold).
+using SampleFilter = std::function<bool(const OrientedPoint&)>;
+
+// Whether some DP of `dps` covers a sample: a k-d tree over their centres, built once, for
+// samples tested one at a time. Keeps a reference to `dps`.
+class CoverTest {
+ public:
+  explicit CoverTest(const std::vector<DifferentialPoint>& dps, double depth = kCoverageDepth);
+  ~CoverTest();
+  bool covered(const OrientedPoint& y) const;
+
+ private:
+  struct Index;
+  const std::vector<DifferentialPoint>& dps_;
+  double depth_, radius_sq_;
+  std::unique_ptr<Index> index_;
+};
 
 std::vector<size_t> uncovered_samples(const std::vector<DifferentialPoint>& dps,
                                       const std::vector<OrientedPoint>& samples,
@@ -57,6 +75,10 @@ enum class SampleSide { kWinding, kUnfolded };
 // Zero-area triangles are skipped, and samples `keep` refuses. Reads the mesh's vertex normals.
 std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide side = SampleSide::kUnfolded,
                                               const SampleFilter& keep = {});
+
+// dense_mesh_samples' samples of a soup's triangles, facing by their winding (SampleSide::
+// kWinding), reversed where `flip`: for models built in tiles, which have no mesh of the whole.
+std::vector<OrientedPoint> dense_soup_samples(const MeshSoup& soup, bool flip, const SampleFilter& keep);
 
 // Each triangle cut into k² triangles on its barycentric grid; per small triangle its
 // centroid, the triangle's normal, and r the distance to its farthest corner (fit_extents'

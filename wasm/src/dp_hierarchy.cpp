@@ -58,17 +58,21 @@ void bounding_box(const std::vector<DifferentialPoint>& dps, Vec3& lo, Vec3& hi)
 // nearest-neighbour distance of sqrt(ln 2 / π) · h · sqrt(n / m) (Poisson points in the
 // plane): so h follows from m points alone, in O(m log m) rather than a tree over all n.
 double median_spacing(const std::vector<Vec3>& points) {
-  if (points.size() < 2) return 0.0;
+  return median_spacing(points.size(), [&](size_t i) { return points[i]; });
+}
+
+double median_spacing(size_t n_points, const std::function<Vec3(size_t)>& point) {
+  if (n_points < 2) return 0.0;
   std::vector<Vec3> sample;
-  if (points.size() <= kSpacingSample) {
-    sample = points;
+  if (n_points <= kSpacingSample) {
+    for (size_t i = 0; i < n_points; ++i) sample.push_back(point(i));
   } else {
     // A fixed pseudo-random pick (64-bit LCG): a stride could follow a grid's rows.
     uint64_t state = 0x9E3779B97F4A7C15ull;
     sample.reserve(kSpacingSample);
     for (size_t k = 0; k < kSpacingSample; ++k) {
       state = state * 6364136223846793005ull + 1442695040888963407ull;
-      sample.push_back(points[size_t((state >> 11) % points.size())]);
+      sample.push_back(point(size_t((state >> 11) % n_points)));
     }
   }
   const PointCloud cloud{sample};
@@ -85,8 +89,8 @@ double median_spacing(const std::vector<Vec3>& points) {
     if (result.size() == 2 && dist_sq[1] > 0.0) nearest.push_back(std::sqrt(dist_sq[1]));
   }
   if (nearest.empty()) return 0.0;
-  const double m = double(sample.size()), n = double(points.size());
-  const double scale = points.size() <= kSpacingSample ? 1.0 : std::sqrt(m / n) / std::sqrt(std::log(2.0) / M_PI);
+  const double m = double(sample.size()), n = double(n_points);
+  const double scale = n_points <= kSpacingSample ? 1.0 : std::sqrt(m / n) / std::sqrt(std::log(2.0) / M_PI);
   return median(std::move(nearest)) * scale;
 }
 
@@ -133,9 +137,13 @@ std::vector<DpLevel> build_hierarchy(
     bounding_box(dps, lo, hi);
     const TileGrid grid = tile_grid(lo, hi, facts.tile_size);
     const auto tile_progress = [&](size_t done, size_t n) { if (progress) progress(step, total, done, n); };
-    level.dps = subset(dps, tiled_step(dps, grid, tile_ring(level.delta), step == 0 ? first_step : later_step,
-                                       checks, tiles.workers, tile_progress, &facts.tiles));
-    dps = level.dps;
+    if (step == 0 && !first_step) {
+      level.dps = dps;  // step 0 was built by the caller
+    } else {
+      level.dps = subset(dps, tiled_step(dps, grid, tile_ring(level.delta), step == 0 ? first_step : later_step,
+                                         checks, tiles.workers, tile_progress, &facts.tiles));
+      dps = level.dps;
+    }
     facts.dps = level.dps.size();
     facts.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (steps) steps->push_back(facts);

@@ -21,6 +21,8 @@ struct DpLevel {
 // The median distance from a DP centre to its nearest other one, over a subsample of at most
 // 4,096 points taken at a fixed stride (deterministic); 0 for fewer than 2 points.
 double median_spacing(const std::vector<Vec3>& points);
+// The same over n points given one at a time (a model too big to copy its points).
+double median_spacing(size_t n_points, const std::function<Vec3(size_t)>& point);
 
 // The number J of doublings below `delta` the build starts at: the largest J >= 0 with
 // delta / 2^J >= spacing. Step 0's rectangles are then between one and two median spacings
@@ -64,7 +66,8 @@ using LevelProgress = std::function<void(size_t step, size_t steps, size_t done,
 double tile_ring(double delta);
 
 // The whole hierarchy from `dps`, sized at delta_0 = delta / 2^start (start_doublings) and
-// simplified once by `first_step` (the one-ring or grid neighbours of the input): step j
+// simplified once by `first_step` (the one-ring or grid neighbours of the input; none: `dps`
+// are step 0's DPs already, built by the caller, who fills in that step's facts): step j
 // grows the rectangles to delta_0 · 2^j (grow_rectangles) and simplifies with simplify_level.
 // Each step is built in tiles (tiled_step), its seams checked against `checks`.
 // Returns the `levels` levels at delta · 2^k, k = 0 … levels − 1, finest first; the steps below

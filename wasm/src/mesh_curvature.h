@@ -8,9 +8,14 @@
 
 namespace dp {
 
+// What orient_outward does with an open group: flip it when clearly inside out, or keep the
+// winding its largest patch has (a tile of a model, mesh_tiles.h, where a piece of a closed
+// surface is open and its volume says nothing).
+enum class OpenGroups { kFlipInsideOut, kKeepWinding };
+
 // Orients faces consistently per connected component, outward where the component is
 // closed (positive signed volume), and updates face and vertex normals.
-void orient_outward(TriMesh& mesh);
+void orient_outward(TriMesh& mesh, OpenGroups open = OpenGroups::kFlipInsideOut);
 
 // The frame of unit normal n, unit tangent t1 of normal curvature k1 and n × t1 of k2:
 // ordered so that |ku| >= |kv| and v = n × u. Umbilics (|k1 − k2| <= 1e-6·max|k| + flat):

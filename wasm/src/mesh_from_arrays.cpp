@@ -9,8 +9,8 @@
 
 namespace dp {
 
-TriMesh read_mesh_arrays(const std::vector<float>& position, const std::vector<uint32_t>& index,
-                         const std::string& name, MeshReadReport* report) {
+MeshSoup read_mesh_arrays_soup(const std::vector<float>& position, const std::vector<uint32_t>& index,
+                               const std::string& name) {
   if (position.size() % 3 != 0)
     throw InputError(name + ": the position array holds " + std::to_string(position.size()) +
                      " numbers, not a multiple of 3 (x, y, z per vertex)");
@@ -39,10 +39,15 @@ TriMesh read_mesh_arrays(const std::vector<float>& position, const std::vector<u
   if (soup.points.size() < n)
     soup.notes.push_back("welded " + std::to_string(n) + " vertices at " + std::to_string(soup.points.size()) +
                          " positions (seams split them)");
+  return soup;
+}
+
+TriMesh read_mesh_arrays(const std::vector<float>& position, const std::vector<uint32_t>& index,
+                         const std::string& name, MeshReadReport* report) {
   MeshReadReport local;
   MeshReadReport& r = report ? *report : local;
   r = MeshReadReport{};
-  return mesh_from_soup(soup, name, r);
+  return mesh_from_soup(read_mesh_arrays_soup(position, index, name), name, r);
 }
 
 }  // namespace dp

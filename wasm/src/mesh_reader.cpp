@@ -71,7 +71,7 @@ size_t drop_duplicates(size_t n_points, const std::vector<uint32_t>& corners, st
 
 }  // namespace
 
-TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadReport& r) {
+void repair_soup(MeshSoup& soup, const std::string& name, MeshReadReport& r) {
   if (soup.points.empty()) throw InputError(name + ": no vertices");
   const size_t n_tris = soup.corners.size() / 3;
   if (n_tris == 0 && soup.degenerate == 0) throw InputError(name + ": no faces (only vertices)");
@@ -84,27 +84,41 @@ TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadRe
       ++r.degenerate_faces;
     }
   r.duplicate_faces = drop_duplicates(soup.points.size(), soup.corners, keep);
-  const size_t kept = size_t(std::count(keep.begin(), keep.end(), 1));
+  size_t kept = 0;
+  for (size_t t = 0; t < n_tris; ++t)
+    if (keep[t]) {
+      for (int k = 0; k < 3; ++k) soup.corners[3 * kept + k] = soup.corners[3 * t + k];
+      ++kept;
+    }
+  soup.corners.resize(3 * kept);
+  soup.corners.shrink_to_fit();
+  soup.degenerate = 0;
   if (kept == 0)
     throw InputError(name + ": no usable faces (" + std::to_string(r.degenerate_faces) + " degenerate, " +
                      std::to_string(r.duplicate_faces) + " duplicate)");
+  std::vector<char> used(soup.points.size(), 0);
+  for (uint32_t c : soup.corners) used[c] = 1;
+  r.isolated_vertices = soup.points.size() - size_t(std::count(used.begin(), used.end(), 1));
+}
 
-  // Only vertices that a kept face uses enter the mesh: the rest are isolated. `handle`
-  // maps a file's vertex to its mesh vertex (first marking the used ones).
+TriMesh mesh_from_repaired_soup(const MeshSoup& soup, MeshReadReport& r, std::vector<uint32_t>* vertex_source,
+                                std::vector<char>* split_faces) {
+  const size_t n_tris = soup.corners.size() / 3;
+  // Only vertices that a face uses enter the mesh: the rest are isolated. `handle` maps a
+  // soup vertex to its mesh vertex (first marking the used ones).
   const uint32_t absent = UINT32_MAX;
   std::vector<uint32_t> handle(soup.points.size(), absent);
-  for (size_t t = 0; t < n_tris; ++t)
-    if (keep[t])
-      for (int k = 0; k < 3; ++k) handle[soup.corners[3 * t + k]] = 0;
+  for (uint32_t c : soup.corners) handle[c] = 0;
   const size_t used = soup.points.size() - size_t(std::count(handle.begin(), handle.end(), absent));
-  r.isolated_vertices = soup.points.size() - used;
 
   TriMesh mesh;
-  mesh.reserve(used, 3 * kept / 2 + 3, kept);
+  mesh.reserve(used, 3 * n_tris / 2 + 3, n_tris);
   r.has_colors = !soup.colors.empty();
   if (r.has_colors) mesh.request_vertex_colors();
+  if (vertex_source) vertex_source->clear();
   auto add_vertex = [&](uint32_t i) {
     const TriMesh::VertexHandle v = mesh.add_vertex(soup.points[i]);
+    if (vertex_source) vertex_source->push_back(i);
     if (r.has_colors) {
       const OpenMesh::Vec3f& c = soup.colors[i];
       mesh.set_color(v, TriMesh::Color((unsigned char)(c[0] * 255.f + 0.5f), (unsigned char)(c[1] * 255.f + 0.5f),
@@ -117,8 +131,8 @@ TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadRe
 
   QuietOpenMesh quiet;
   r.nonmanifold_faces = 0;
+  if (split_faces) split_faces->assign(n_tris, 0);
   for (size_t t = 0; t < n_tris; ++t) {
-    if (!keep[t]) continue;
     const uint32_t* c = &soup.corners[3 * t];
     const TriMesh::VertexHandle v[3] = {mesh.vertex_handle(handle[c[0]]), mesh.vertex_handle(handle[c[1]]),
                                         mesh.vertex_handle(handle[c[2]])};
@@ -129,11 +143,15 @@ TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadRe
     for (int k = 0; k < 3; ++k) w[k] = mesh.is_isolated(v[k]) ? v[k] : add_vertex(c[k]);
     mesh.add_face(w[0], w[1], w[2]);
     ++r.nonmanifold_faces;
+    if (split_faces) (*split_faces)[t] = 1;
   }
   mesh.update_normals();
-
   r.vertices = mesh.n_vertices();
   r.faces = mesh.n_faces();
+  return mesh;
+}
+
+void note_repairs(const MeshSoup& soup, MeshReadReport& r) {
   if (r.degenerate_faces)
     r.notes.push_back("dropped " + plural(r.degenerate_faces, "degenerate face", "degenerate faces") +
                       " (repeated vertex or zero area)");
@@ -146,10 +164,16 @@ TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadRe
   if (r.isolated_vertices)
     r.notes.push_back("removed " + plural(r.isolated_vertices, "vertex", "vertices") + " used by no face");
   r.notes.insert(r.notes.end(), soup.notes.begin(), soup.notes.end());
+}
+
+TriMesh mesh_from_soup(MeshSoup soup, const std::string& name, MeshReadReport& r) {
+  repair_soup(soup, name, r);
+  TriMesh mesh = mesh_from_repaired_soup(soup, r);
+  note_repairs(soup, r);
   return mesh;
 }
 
-TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadReport* report) {
+MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name) {
   const size_t base = name.find_last_of("/\\") + 1;  // npos + 1 == 0
   const size_t dot = name.find_last_of('.');
   std::string ext = dot == std::string::npos || dot < base ? "" : name.substr(dot + 1);
@@ -161,11 +185,14 @@ TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadRepor
     throw InputError(name + ": unknown mesh format" + (ext.empty() ? "" : " '." + ext + "'") +
                      " (expected .obj, .ply, .off or .stl)");
   if (bytes.empty()) throw InputError(name + ": the file is empty");
+  return reader(bytes, name);
+}
 
+TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadReport* report) {
   MeshReadReport local;
   MeshReadReport& r = report ? *report : local;
   r = MeshReadReport{};
-  return mesh_from_soup(reader(bytes, name), name, r);
+  return mesh_from_soup(read_mesh_soup(bytes, name), name, r);
 }
 
 }  // namespace dp

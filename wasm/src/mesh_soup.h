@@ -87,6 +87,25 @@ MeshSoup read_stl_soup(std::string_view bytes, const std::string& name);
 
 // The one repair path (mesh_reader.cpp): degenerate and duplicate faces dropped, isolated
 // vertices removed, non-manifold faces kept on copies of their vertices; `r` counts each.
-TriMesh mesh_from_soup(const MeshSoup& soup, const std::string& name, MeshReadReport& r);
+TriMesh mesh_from_soup(MeshSoup soup, const std::string& name, MeshReadReport& r);
+
+// Its steps, for builds that make meshes of parts of a soup (mesh_tiles.h). repair_soup drops
+// the degenerate and duplicate faces from soup.corners (the rest keep file order) and counts
+// them and the vertices no face uses; throws InputError when no face is left.
+void repair_soup(MeshSoup& soup, const std::string& name, MeshReadReport& r);
+// The mesh of a repaired soup's faces over the vertices they use; r gets the mesh's sizes and
+// non-manifold faces. vertex_source, if given, receives each mesh vertex's soup index;
+// split_faces, one flag per soup face: it went on copies of its vertices.
+TriMesh mesh_from_repaired_soup(const MeshSoup& soup, MeshReadReport& r,
+                                std::vector<uint32_t>* vertex_source = nullptr,
+                                std::vector<char>* split_faces = nullptr);
+// The report's notes, one a repair that happened, then the soup's own.
+void note_repairs(const MeshSoup& soup, MeshReadReport& r);
+
+// read_mesh's soup, unrepaired: the reader the extension of `name` picks. Throws InputError.
+MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name);
+// read_mesh_arrays' soup: the arrays welded by position, unrepaired. Throws InputError.
+MeshSoup read_mesh_arrays_soup(const std::vector<float>& position, const std::vector<uint32_t>& index,
+                               const std::string& name);
 
 }  // namespace dp

@@ -44,7 +44,7 @@ struct PositionHash {
 
 }  // namespace
 
-void orient_outward(TriMesh& mesh) {
+void orient_outward(TriMesh& mesh, OpenGroups open_groups) {
   using FH = TriMesh::FaceHandle;
   using VH = TriMesh::VertexHandle;
   auto point = [&](VH vh) { return Eigen::Map<const Vec3>(mesh.point(vh).data()); };
@@ -159,7 +159,8 @@ void orient_outward(TriMesh& mesh) {
   bool any_flip = false;
   for (int p = 0; p < np; ++p) {
     const int g = group[p];
-    const bool outward = closed[g] ? volume[g] < 0.0 : volume[g] < -0.5 * abs_volume[g];
+    const bool outward = closed[g] ? volume[g] < 0.0
+                         : open_groups == OpenGroups::kFlipInsideOut && volume[g] < -0.5 * abs_volume[g];
     flip[p] = flip[p] != outward;
     any_flip = any_flip || flip[p];
   }

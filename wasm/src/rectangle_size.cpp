@@ -51,4 +51,23 @@ Eigen::Vector2d vertex_cell_extents(const TriMesh& mesh, TriMesh::VertexHandle v
   return extents;
 }
 
+DifferentialPoint mesh_vertex_dp(const TriMesh& mesh, TriMesh::VertexHandle vertex, const PrincipalFrame& frame,
+                                 double eps, double delta) {
+  DifferentialPoint d;
+  const auto& p = mesh.point(vertex);
+  d.x = {p[0], p[1], p[2]};
+  d.frame = frame;
+  d.src = {-1, vertex.idx(), 0};
+  const Eigen::Vector2d bound = error_bound_extents(frame.ku, frame.kv, eps, delta);
+  const Eigen::Vector2d edges = vertex_cell_extents(mesh, vertex, frame);
+  d.a = std::max(bound[0], edges[0]);
+  d.b = std::max(bound[1], edges[1]);
+  d.explicit_size = edges[0] > bound[0] || edges[1] > bound[1];
+  if (mesh.has_vertex_colors()) {
+    const auto c = mesh.color(vertex);
+    d.material.diffuse = {c[0], c[1], c[2]};
+  }
+  return d;
+}
+
 }  // namespace dp

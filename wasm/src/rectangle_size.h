@@ -21,4 +21,10 @@ Eigen::Vector2d error_bound_extents(double ku, double kv, double eps, double del
 Eigen::Vector2d vertex_cell_extents(const TriMesh& mesh, TriMesh::VertexHandle vertex,
                                     const PrincipalFrame& frame);
 
+// A mesh vertex's DP (src: the vertex's index), sized as §IV-B says: the smallest rectangle
+// holding both error_bound_extents and vertex_cell_extents, explicit_size where the cell made
+// it larger (the file stores it); the vertex's colour where the mesh has colours.
+DifferentialPoint mesh_vertex_dp(const TriMesh& mesh, TriMesh::VertexHandle vertex, const PrincipalFrame& frame,
+                                 double eps, double delta);
+
 }  // namespace dp

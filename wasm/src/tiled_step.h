@@ -32,6 +32,19 @@ struct TiledStepFacts {
   size_t seam_uncovered = 0;  // border samples that no kept DP of their tile covers
 };
 
+// What one tile kept: ids ascending (the step's numbering of its DPs), dps[k] the DP of
+// ids[k] as the tile sized it. A tile keeps some DPs it holds (grid.tile_of) and some of its ring's.
+struct TileKept {
+  std::vector<uint32_t> ids;
+  std::vector<DifferentialPoint> dps;
+};
+
+// The step's DPs from what each tile (kept[t] for tile t) kept: the union of every DP as the
+// tile holding its centre decided, its seams mended against `checks` (none where empty).
+// Ascending by id. Consumes `kept`.
+TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& kept, const CheckSamples& checks,
+                      TiledStepFacts& facts);
+
 // The kept indices of `dps`, ascending; no mending where `checks` is empty.
 std::vector<uint32_t> tiled_step(const std::vector<DifferentialPoint>& dps, const TileGrid& grid, double ring,
                                  const TileSimplify& simplify_tile, const CheckSamples& checks,
