@@ -30,6 +30,9 @@ export const APP_MOUNTS = [
   ['/node_modules/lil-gui/', path.join(root, 'node_modules', 'lil-gui'), under('dist/')],
   // The .drc decoder: DRACO3D_FILES of web/app/gltf_to_mesh.js.
   ['/node_modules/draco3d/', path.join(root, 'node_modules', 'draco3d'), only('draco_decoder_nodejs.js', 'draco_decoder.wasm')],
+  // Spark, the Gaussian-splat peer of the render page (web/render/spark_splats.js, bench/peers.js):
+  // one self-contained module (its workers are inlined); a dev dependency, absent in production.
+  ['/node_modules/@sparkjsdev/spark/', path.join(root, 'node_modules', '@sparkjsdev', 'spark'), only('dist/spark.module.js')],
   ['/shaders/', path.join(root, 'shaders')],
   ['/format/', path.join(root, 'format')],
   ['/public/', path.join(root, 'public')],

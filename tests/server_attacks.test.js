@@ -81,11 +81,14 @@ test('defect 2: /wasm/ serves only the core, node_modules only what the page loa
       '/wasm/dpcore_planted.mjs', '/wasm/dpcore_node.cjs',
       '/node_modules/three/package.json', '/node_modules/three/src/Three.js', '/node_modules/three/README.md',
       '/node_modules/lil-gui/package.json', '/node_modules/draco3d/package.json', '/node_modules/draco3d/draco_encoder.wasm',
+      '/node_modules/@sparkjsdev/spark/package.json', '/node_modules/@sparkjsdev/spark/dist/spark.module.js.map',
     ];
     for (const urlPath of refused) assert.equal((await request(srv.port, { path: urlPath })).status, 404, urlPath);
-    // Everything the page does load stays served: the import map, the core, the Draco decoders.
+    // Everything the pages do load stays served: the import maps, the core, the Draco decoders.
     const importMap = JSON.parse(/<script type="importmap">([\s\S]*?)<\/script>/.exec(readFileSync(path.join(root, 'web', 'index.html'), 'utf8'))[1]);
+    const renderMap = JSON.parse(/<script type="importmap">([\s\S]*?)<\/script>/.exec(readFileSync(path.join(root, 'web', 'render', 'render_page.html'), 'utf8'))[1]);
     const served = [
+      ...Object.values(renderMap.imports).map((target) => (target.endsWith('/') ? `${target}postprocessing/Pass.js` : target)),
       ...Object.values(importMap.imports).map((target) => (target.endsWith('/') ? `${target}loaders/GLTFLoader.js` : target)),
       '/node_modules/three/build/three.core.js', '/node_modules/three/examples/jsm/libs/draco/draco_decoder.wasm',
       ...Object.values(DRACO3D_FILES).map((name) => `${DRACO3D_PATH}${name}`),

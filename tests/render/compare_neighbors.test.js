@@ -25,6 +25,21 @@ test('identical images: infinite PSNR, SSIM 1, no holes', () => {
   assert.equal(r.unionPixels, r.referencePixels);
 });
 
+test('SSIM falls below 1 with noise, the more the noisier, and stays 1 for an equal copy', () => {
+  let seed = 7;
+  const rand = () => ((seed = (seed * 1103515245 + 12345) >>> 0) / 2 ** 32) - 0.5;
+  const shade = (x, y) => [100 + x, 80 + y, 60];
+  const ref = image(64, 64, shade);
+  const noisy = (amp) => image(64, 64, (x, y) => shade(x, y).map((c) => Math.max(1, Math.min(255, Math.round(c + amp * rand())))));
+  const [mild, strong] = [compareImages(noisy(20), ref).ssim, compareImages(noisy(80), ref).ssim];
+  assert.ok(mild < 0.999 && strong < mild, `SSIM ${mild}, ${strong}`);
+  assert.ok(Math.abs(compareImages(image(64, 64, shade), ref).ssim - 1) < 1e-9);
+  // a flat grey of the right mean keeps the luminance and loses all the contrast
+  const sharp = image(64, 64, (x, y) => ((x >> 2) + (y >> 2)) % 2 ? [200, 200, 200] : [40, 40, 40]);
+  const blurred = image(64, 64, () => [120, 120, 120]);
+  assert.ok(compareImages(blurred, sharp).ssim < 0.1);
+});
+
 test('holes and extra pixels are counted against the reference silhouette', () => {
   const ref = image(64, 64, disc(20, [200, 100, 50]));
   const img = image(64, 64, (x, y) => (x === 32 && y === 32 ? [0, 0, 0] : disc(22, [200, 100, 50])(x, y)));

@@ -7,12 +7,14 @@
 //   view ('az,el,dist'), path (dp_mesh.js), frames (timed frames), model (URL of the model
 //   for mode=reference, read by the core: .obj .ply .off .stl .bpt), modelName (its file
 //   name, for the format), background ([r,g,b] 0..255), doubleSided, splat options,
-//   lights (see rigFor), shininess, ambient.
+//   lights (see rigFor), shininess, ambient. The peers (mode spark or points, bench/peers.js)
+//   take the splats' radii and colours baked for the view: sigmaScale (spark, default
+//   SPARK_SIGMA), sizeScale (points, default POINT_SIZE).
 import * as THREE from 'three';
 import { DPDecoder } from '../../format/dp_decoder.js';
 import { concatChunks } from '../../format/dp_records.js';
 import { analyticScene } from './analytic.js';
-import { makeCamera, parseView } from './view.js';
+import { DEFAULT_FOV, makeCamera, parseView } from './view.js';
 import { defaultLights, lightColors, MAX_LIGHTS } from './lights.js';
 import { createNormalMapTexture } from './normal_maps.js';
 import { DPMesh, expandedCorners } from './dp_mesh.js';
@@ -20,7 +22,16 @@ import { createDPDrawable } from './dp_material.js';
 import { createReferenceMesh, dominantColors } from './reference_mesh.js';
 import { createSplats, SPLAT_NEIGHBOURS } from './splats.js';
 import { falseColorRange } from './debug_views.js';
-import { MODES, DP_MODES, SPLAT_MODES, DEBUG_MODES } from './render_modes.js';
+import { MODES, DP_MODES, SPLAT_MODES, DEBUG_MODES, PEER_MODES } from './render_modes.js';
+import { shadeSamples } from './sample_shading.js';
+import { createSamplePoints } from './sample_points.js';
+
+// The peers' one free size, each the best of a sweep on the analytic sphere:20000 and
+// torus:64x128 (PSNR against their exact surfaces; never the shipped models): Spark's
+// sigma = SPARK_SIGMA · r and the Points' half-width POINT_SIZE · r, r the distance to
+// the 8th nearest sample (the splats' radius)
+export const SPARK_SIGMA = 0.4;
+export const POINT_SIZE = 0.4;
 
 /**
  * The light rig: the default one of lights.js for the camera, or with p.lights (a list,
@@ -93,7 +104,7 @@ async function timeFrames(r, drawFrame, frames) {
   const times = [];
   for (let i = 0; i < frames; i++) {
     const t0 = performance.now();
-    drawFrame();
+    await drawFrame(i);
     gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px); // waits for the frame
     times.push(performance.now() - t0);
   }
@@ -132,12 +143,14 @@ async function loadScene(p) {
 async function prepare(p) {
   const width = Number(p.width ?? 800), height = Number(p.height ?? 600);
   const mode = p.mode ?? 'dp';
-  if (!MODES.includes(mode)) throw new Error(`unknown mode '${mode}' (${MODES.join(' ')})`);
+  if (!MODES.includes(mode) && !PEER_MODES.includes(mode)) throw new Error(`unknown mode '${mode}' (${[...MODES, ...PEER_MODES].join(' ')})`);
   const view = typeof p.view === 'object' && p.view ? p.view : parseView(p.view);
   const bg = p.background ?? [0, 0, 0];
   const { dps, bboxMin, bboxMax, meshFn } = await loadScene(p);
   const r = getRenderer(width, height);
   const camera = makeCamera(bboxMin, bboxMax, view, width / height, p.up ?? 'y');
+  // a moving camera (dpBenchRun's orbit): the same camera object, which every draw reads
+  const moveTo = (v) => camera.copy(makeCamera(bboxMin, bboxMax, v, width / height, p.up ?? 'y'));
   const rig = rigFor(camera, p);
   const doubleSided = p.doubleSided === true || p.doubleSided === 'true';
   const sort = !(p.sort === false || p.sort === 'false');
@@ -172,6 +185,21 @@ async function prepare(p) {
     if (sort) stats.sorted = splats.mesh.sortForView(camera.position.toArray());
     Object.assign(stats, splats.stats);
     draw = () => splats.draw(r, camera);
+  } else if (PEER_MODES.includes(mode)) {
+    const radii = (await coreCall('kthNeighbourDistances', dps.position, SPLAT_NEIGHBOURS)).distances;
+    const { rgb, visible } = shadeSamples(dps, rig, camera.position.toArray(), { doubleSided });
+    if (mode === 'spark') {
+      const { createSparkSplats } = await import('./spark_splats.js');
+      const { center } = camera.userData;
+      const sigmaScale = p.sigmaScale === undefined ? SPARK_SIGMA : Number(p.sigmaScale);
+      const splats = await createSparkSplats(dps, { renderer: r, radii, rgb, center, sigmaScale });
+      Object.assign(stats, splats.stats, { spzBytes: await splats.spzBytes() });
+      draw = () => splats.draw(r, camera);
+    } else {
+      const points = createSamplePoints(dps, { radii, rgb, visible, fov: DEFAULT_FOV, sizeScale: p.sizeScale === undefined ? POINT_SIZE : Number(p.sizeScale) });
+      Object.assign(stats, points.stats);
+      draw = () => points.draw(r, camera);
+    }
   } else {
     let mesh;
     if (p.model) {
@@ -193,9 +221,9 @@ async function prepare(p) {
   const drawFrame = () => {
     r.setSize(width, height, true);
     r.setClearColor(clear, 1);
-    draw();
+    return draw();
   };
-  return { drawFrame, stats, width, height, renderer: r };
+  return { drawFrame, stats, width, height, renderer: r, view, moveTo };
 }
 
 export async function dpRender(p = {}) {
@@ -203,7 +231,7 @@ export async function dpRender(p = {}) {
   const frames = Number(p.frames ?? 3);
   const { drawFrame, stats, width, height, renderer: r } = await prepare(p);
   const tSetup = performance.now();
-  drawFrame(); // the first frame compiles and uploads
+  await drawFrame(); // the first frame compiles and uploads
   const gl = r.getContext();
   const pixels = new Uint8Array(width * height * 4);
   gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
@@ -230,13 +258,25 @@ window.dpBenchPrepare = async (list) => {
   benchPrepared.length = 0;
   for (const p of list) {
     const pr = await prepare(p);
-    pr.drawFrame();
+    await pr.drawFrame();
     await timeFrames(pr.renderer, pr.drawFrame, 1);
+    pr.framesDrawn = 0;
     benchPrepared.push(pr);
   }
   return benchPrepared.map((pr) => pr.stats);
 };
-window.dpBenchRun = async (i, frames) => timeFrames(benchPrepared[i].renderer, benchPrepared[i].drawFrame, frames);
+// orbitDeg > 0: the camera turns by orbitDeg about the up axis before every frame, and on
+// from where the configuration's last run left it, so each frame is a new view (a renderer
+// that sorts or accumulates per view cannot reuse the last frame's)
+window.dpBenchRun = async (i, frames, orbitDeg = 0) => {
+  const pr = benchPrepared[i];
+  const frame = !orbitDeg ? pr.drawFrame : () => {
+    pr.framesDrawn++;
+    pr.moveTo({ ...pr.view, az: pr.view.az + orbitDeg * pr.framesDrawn });
+    return pr.drawFrame();
+  };
+  return timeFrames(pr.renderer, frame, frames);
+};
 window.dpReady = true;
 
 // Query-string use: render once and leave the result on window.dpResult.
