@@ -36,12 +36,13 @@ import { parseArgs } from 'node:util';
 import { startStaticServer, openRenderPage, renderInPage, parseSize, writePNG } from '../cli/render.js';
 import { compareImages } from '../cli/compare.js';
 import { markdownTable } from './markdown_table.js';
+import { SPLAT_BYTES_QUANTISED } from './compact_bytes.js';
 import { sideBySide, pickCrop } from './side_by_side.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const MODELS = path.join(ROOT, 'tests/fixtures/models');
 const PAPER_MB = 1024000;
-const RAW_DP_BYTES = 62, SPLAT_BYTES_PAPER = 32, SPLAT_BYTES_QUANTISED = 10;
+const RAW_DP_BYTES = 62, SPLAT_BYTES_PAPER = 32;
 
 // Table I of the paper: [without, with] simplification.
 const PAPER_TABLE_I = {
