@@ -100,12 +100,16 @@ function build(model, file, flags, keep) {
   return { report, bytes: statSync(file).size, file };
 }
 
-/** The file's bounding box (the camera frames it): every size of a scene must share it. */
-function bboxOf(file) {
-  const dec = new DPDecoder();
-  dec.feed(new Uint8Array(readFileSync(file)));
-  dec.end();
-  return [...dec.header.bboxMin, ...dec.header.bboxMax];
+/** The box every size of a scene is seen in: the union of the files' (samples on a finer grid reach a little further). */
+function unionBox(files) {
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (const file of files) {
+    const dec = new DPDecoder();
+    dec.feed(new Uint8Array(readFileSync(file)));
+    dec.end();
+    for (let i = 0; i < 3; i++) { lo[i] = Math.min(lo[i], dec.header.bboxMin[i]); hi[i] = Math.max(hi[i], dec.header.bboxMax[i]); }
+  }
+  return [lo, hi];
 }
 
 /** Renders and times every method at one size; returns rows { key, size, primitives, bytes, quality, frameMs, image, stats }. */
@@ -135,13 +139,17 @@ function equalQuality(results) {
   const curves = Object.fromEntries(PEERS.map((k) => [k, curveOf(k)]));
   return results.filter((r) => r.key === 'dp').map((dp) => {
     const peers = PEERS.map((k) => ({ key: k, ...costAtPsnr(curves[k], dp.quality.psnr) }));
-    // the peers that reach the PSNR, ranked by their cost there; one that never does (at any
-    // size tried) is the best only when none does, and its cost is a lower bound
+    // the peers that reach the PSNR, ranked by their cost there; when none does at any size
+    // tried, each costs more than its biggest size: the best costs more than the least of
+    // those (the bound), and the peer named is the one that came closest
     const reached = peers.filter((p) => p.bound !== 'unreached');
-    const pool = reached.length ? reached : peers;
-    const bestBytes = pool.reduce((a, b) => (b.bytes < a.bytes ? b : a));
-    const bestMs = pool.reduce((a, b) => (b.ms < a.ms ? b : a));
-    return { size: dp.size, psnr: dp.quality.psnr, bytes: dp.bytes, ms: dp.frameMs, primitives: dp.primitives, peers, bestBytes, bestMs };
+    const none = !reached.length;
+    const least = (field) => (none ? Math.min(...peers.map((p) => p[field])) : null);
+    const closest = none ? PEERS.map((k) => curves[k].at(-1) && { key: k, ...curves[k].at(-1) }).filter(Boolean).reduce((a, b) => (b.psnr > a.psnr ? b : a)) : null;
+    const best = (field) => (none
+      ? { key: closest.key, psnr: closest.psnr, closestBytes: closest.bytes, bound: 'unreached', [field]: least(field) }
+      : reached.reduce((a, b) => (b[field] < a[field] ? b : a)));
+    return { size: dp.size, psnr: dp.quality.psnr, bytes: dp.bytes, ms: dp.frameMs, primitives: dp.primitives, peers, bestBytes: best('bytes'), bestMs: best('ms') };
   });
 }
 
@@ -187,11 +195,7 @@ async function main() {
       extra[src] = b.file;
       return { tag: l.tag, flags: l.flags, build: b, src };
     });
-    const box = bboxOf(sizes[0].build.file);
-    for (const s of sizes) {
-      if (bboxOf(s.build.file).some((v, i) => Math.abs(v - box[i]) > 1e-6 * (Math.abs(box[i]) + 1))) throw new Error(`${name}: the ${s.tag} build has another bounding box (the view would differ)`);
-    }
-    return { name, model, up: sc.up, sizes };
+    return { name, model, up: sc.up, sizes, frame: unionBox(sizes.map((s) => s.build.file)) };
   });
 
   const server = await startStaticServer(extra);
@@ -202,7 +206,7 @@ async function main() {
     browser = opened.browser;
     const { page, errors } = opened;
     for (const sc of plan) {
-      const base = { width, height, up: sc.up, doubleSided: true };
+      const base = { width, height, up: sc.up, doubleSided: true, frame: sc.frame };
       const main = sc.sizes.find((s) => s.tag === 'default');
       const refRes = await renderInPage(page, {
         ...base, mode: 'reference', src: main.src, frames: 0,
@@ -264,7 +268,10 @@ function report(result) {
     if (p.bound === 'below') return ratio > target ? 'no' : '?';
     return ratio <= target ? 'yes' : 'no';
   };
-  const bound = (p) => ({ interpolated: '', exact: '', below: ' (≤: its smallest size is better)', unreached: ' (never reached: > its biggest)' })[p.bound];
+  const bound = (p) => ({ interpolated: '', exact: '', below: ' (≤: its smallest size is better)', unreached: '' })[p.bound];
+  const peerCell = (p, value) => (p.bound === 'unreached'
+    ? `none reaches it (closest: ${labelOf(p.key)}, ${p.psnr.toFixed(1)} dB at ${kb(p.closestBytes)}); every peer > ${value}`
+    : `${labelOf(p.key)} ${value}${bound(p)}`);
   const eq = markdownTable(
     [{ title: 'scene' }, { title: 'DP size' }, ...['DPs', 'DP PSNR dB', 'DP KB', 'DP ms'].map(right), { title: 'fewest bytes at that PSNR' },
       ...['bytes × DP / peer', `≤ ${BYTES_TARGET}?`].map(right), { title: 'fastest at that PSNR' }, ...['ms × DP / peer', `≤ ${TIME_TARGET}?`].map(right)],
@@ -272,8 +279,8 @@ function report(result) {
       const bRatio = e.bytes / e.bestBytes.bytes, tRatio = e.ms / e.bestMs.ms;
       const rel = (p) => ({ unreached: '< ', below: '≥ ' })[p.bound] ?? '';
       return [sc.name, e.size, fmtNumber(e.primitives), e.psnr.toFixed(2), fmtNumber(e.bytes / 1000, 0), e.ms.toFixed(0),
-        `${labelOf(e.bestBytes.key)} ${kb(e.bestBytes.bytes)}${bound(e.bestBytes)}`, `${rel(e.bestBytes)}${bRatio.toFixed(2)}`, meets(bRatio, e.bestBytes, BYTES_TARGET),
-        `${labelOf(e.bestMs.key)} ${e.bestMs.ms.toFixed(0)} ms${bound(e.bestMs)}`, `${rel(e.bestMs)}${tRatio.toFixed(2)}`, meets(tRatio, e.bestMs, TIME_TARGET)];
+        peerCell(e.bestBytes, kb(e.bestBytes.bytes)), `${rel(e.bestBytes)}${bRatio.toFixed(2)}`, meets(bRatio, e.bestBytes, BYTES_TARGET),
+        peerCell(e.bestMs, `${e.bestMs.ms.toFixed(0)} ms`), `${rel(e.bestMs)}${tRatio.toFixed(2)}`, meets(tRatio, e.bestMs, TIME_TARGET)];
     })));
   return [
     `Methods at the default build's size, ${result.width}x${result.height}, double-sided, ${result.renderer}; frame ms = median of ${result.rounds} rounds x ${result.frames} frames, the camera turning ${result.orbit}° before each\n\n${main}`,

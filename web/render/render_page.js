@@ -7,7 +7,7 @@
 //   view ('az,el,dist'), path (dp_mesh.js), frames (timed frames), model (URL of the model
 //   for mode=reference, read by the core: .obj .ply .off .stl .bpt), modelName (its file
 //   name, for the format), background ([r,g,b] 0..255), doubleSided, splat options,
-//   lights (see rigFor), shininess, ambient. The peers (mode spark or points, bench/peers.js)
+//   lights (see rigFor), shininess, ambient, frame (the box the view frames). The peers (mode spark or points, bench/peers.js)
 //   take the splats' radii and colours baked for the view: sigmaScale (spark, default
 //   SPARK_SIGMA), sizeScale (points, default POINT_SIZE).
 import * as THREE from 'three';
@@ -148,9 +148,12 @@ async function prepare(p) {
   const bg = p.background ?? [0, 0, 0];
   const { dps, bboxMin, bboxMax, meshFn } = await loadScene(p);
   const r = getRenderer(width, height);
-  const camera = makeCamera(bboxMin, bboxMax, view, width / height, p.up ?? 'y');
+  // p.frame ([min, max]): the box the view frames instead of the scene's, so that builds
+  // of one model whose boxes differ by a sample are seen from the same camera
+  const [frameMin, frameMax] = p.frame ?? [bboxMin, bboxMax];
+  const camera = makeCamera(frameMin, frameMax, view, width / height, p.up ?? 'y');
   // a moving camera (dpBenchRun's orbit): the same camera object, which every draw reads
-  const moveTo = (v) => camera.copy(makeCamera(bboxMin, bboxMax, v, width / height, p.up ?? 'y'));
+  const moveTo = (v) => camera.copy(makeCamera(frameMin, frameMax, v, width / height, p.up ?? 'y'));
   const rig = rigFor(camera, p);
   const doubleSided = p.doubleSided === true || p.doubleSided === 'true';
   const sort = !(p.sort === false || p.sort === 'false');
