@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "dp_file.h"
-#include "fit_extents.h"
+#include "fit_levels.h"
 #include "input_error.h"
 #include "mesh_curvature.h"
 #include "parametric_sampling.h"
@@ -50,10 +50,10 @@ void check_options(const BuildOptions& o, const std::string& name) {
     throw InputError(name + ": the neighbour ring must be 1 (8 neighbours) or 2 (24)");
   if (o.grid < 2 || o.grid > 4096)
     throw InputError(name + ": grid must be in [2, 4096], got " + std::to_string(o.grid));
-  if (o.levels < 1 || o.levels > 16)
-    throw InputError(name + ": levels must be in [1, 16], got " + std::to_string(o.levels));
-  if (o.levels > 1 && (!o.simplify || o.fit))
-    throw InputError(name + ": a hierarchy (levels > 1) is built by simplification, without fit");
+  if (o.levels < 0 || o.levels > kMaxLevels)
+    throw InputError(name + ": levels must be in [1, 16] (0: automatic), got " + std::to_string(o.levels));
+  if (o.levels > 1 && !o.simplify)
+    throw InputError(name + ": a hierarchy (levels > 1) is built by simplification");
   if (!std::isfinite(o.tile_size))
     throw InputError(name + ": the tile size must be a finite number");
   if (o.workers < 0 || o.workers > 256)
@@ -68,25 +68,29 @@ void keep_only(std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>&
   dps.swap(out);
 }
 
-// fit_extents; a simplified build also drops the DPs it emptied (every piece has a deeper
-// cover elsewhere, so nothing is lost without them).
+// build --fit: the flat build's DPs, or each level of a hierarchy (fit_levels.h), whose
+// finest level then becomes r.dps again.
 void fit_and_drop(BuildResult& r, const std::vector<OrientedPoint>& pieces,
                   const std::vector<OrientedPoint>& check, bool simplified) {
-  const FitReport fit = fit_extents(r.dps, pieces, check);
-  if (!simplified || fit.unused == 0) return;
-  std::vector<uint32_t> kept;
-  for (size_t i = 0; i < r.dps.size(); ++i)
-    if (fit.used[i]) kept.push_back(uint32_t(i));
-  keep_only(r.dps, kept);
-  r.fit_dropped = fit.unused;
+  if (r.levels.empty()) {
+    r.fit_dropped = fit_and_drop(r.dps, pieces, check, simplified);
+    return;
+  }
+  r.level_fit_dropped = fit_levels(r.levels, pieces, check);
+  r.fit_dropped = r.level_fit_dropped.front();
+  r.dps = r.levels.front().dps;
 }
+
+// A hierarchy: simplified (build_hierarchy), of o.levels levels, or as many as its rule
+// gives where o.levels is 0.
+bool hierarchical(const BuildOptions& o) { return o.simplify && o.levels != 1; }
 
 // Hierarchical builds size the samples for the first step of the hierarchy, a few sample
 // spacings wide (dp_hierarchy.h), and cut it into tiles of about kTileSamples samples (or as
 // asked); flat builds at delta.
 double first_step_delta(const BuildOptions& o, const std::vector<Vec3>& points, BuildResult& r,
                         TileOptions& tiles) {
-  if (o.levels <= 1) return r.delta;
+  if (!hierarchical(o)) return r.delta;
   const double spacing = median_spacing(points);
   r.start_doublings = start_doublings(r.delta, spacing);
   const double delta_0 = std::ldexp(r.delta, -r.start_doublings);
@@ -169,7 +173,7 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
   }
   clock.lap("sizing");
   if (progress) progress("sizing", samples.size(), samples.size());
-  if (o.simplify && o.levels > 1) {
+  if (hierarchical(o)) {
     simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>&) {
       return simplify_parametric(dps, o.grid, o.neighbour_ring, kSimplifyShrink); }, tiles,
       [&](const SampleFilter& keep) { return dense_patch_samples(patches, 3 * o.grid, keep); }, progress);
@@ -241,7 +245,7 @@ void build_mesh(ReadMesh&& read, const std::string& name, const BuildOptions& o,
   clock.lap("sizing");
   if (progress) progress("sizing", r.dps.size(), r.dps.size());
   r.samples = r.dps.size();
-  if (o.simplify && o.levels > 1) {
+  if (hierarchical(o)) {
     simplify_hierarchy(r, o, [&](const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& ids) {
       return simplify_mesh(dps, ids, mesh, kSimplifyShrink); }, tiles,
       [&](const SampleFilter& keep) { return dense_mesh_samples(mesh, SampleSide::kUnfolded, keep); }, progress);

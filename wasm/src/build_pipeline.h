@@ -27,7 +27,7 @@ struct BuildOptions {
   int neighbour_ring = 1;         // initial N(p) on patches: 1 → the 8 grid neighbours, 2 → 24
   bool fit = false;               // fit_extents after simplification
   bool reference = false;         // also return the reference geometry (reference_geometry.h)
-  int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels
+  int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels; 0: automatic
   double tile_size = 0.0;         // hierarchies: the first step's tile side (dp_tiles.h); <= 0: auto_tile_size
   int workers = 0;                // hierarchies: threads building tiles; 0: the hardware's (resolve_workers)
 };
@@ -42,6 +42,7 @@ struct BuildResult {
   std::vector<DifferentialPoint> dps;
   size_t samples = 0;         // before simplification (dps.size() is after)
   size_t fit_dropped = 0;     // DPs fit_extents found nothing left to cover (simplified builds)
+  std::vector<size_t> level_fit_dropped;  // the same per level of a fitted hierarchy
   size_t patches = 0;         // parametric inputs
   int grid = 0;               // parametric inputs
   double eps = 0.0;

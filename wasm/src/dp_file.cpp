@@ -376,12 +376,12 @@ const char* dp_value_problem(const DifferentialPoint& d, const DpFileHeader& h) 
   return nullptr;
 }
 
-std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding) {
+std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding, bool sized) {
   const int grid = build.kind == SourceKind::Parametric ? build.grid : 0;
   const bool packed = encoding != DpEncoding::Raw;  // packed or compressed: a material table
   const bool mesh = build.kind == SourceKind::Mesh;
-  const bool fitted = packed && !mesh &&
-      std::any_of(build.dps.begin(), build.dps.end(), [](const DifferentialPoint& d) { return d.explicit_size; });
+  const bool fitted = packed && !mesh && (sized ||
+      std::any_of(build.dps.begin(), build.dps.end(), [](const DifferentialPoint& d) { return d.explicit_size; }));
   std::vector<uint32_t> src(build.dps.size());
   for (size_t i = 0; i < build.dps.size(); ++i) src[i] = linear_source(build.dps[i].src, grid);
 

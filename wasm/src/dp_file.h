@@ -75,7 +75,9 @@ const char* dp_header_value_problem(const DpFileHeader& h);
 // that is not orthonormal, a half-extent not in (0, bound]), or nullptr.
 const char* dp_value_problem(const DifferentialPoint& d, const DpFileHeader& h);
 
-std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding);
+// `sized`: a parametric packed or compressed file carries sizes (flag bit 0) even where no
+// DP of `build` has one (a node of a hierarchy whose other nodes do).
+std::vector<uint8_t> write_dp_file(const BuildResult& build, DpEncoding encoding, bool sized = false);
 
 // write_dp_file, with its time appended to build.timings_ms as "encode".
 std::vector<uint8_t> encode_build(BuildResult& build, DpEncoding encoding);

@@ -14,7 +14,6 @@ namespace {
 
 constexpr char kMagic[4] = {'D', 'P', 'T', 'S'};
 constexpr size_t kLevelBytes = 8;
-constexpr uint32_t kMaxLevels = 16;
 constexpr uint32_t kNoMaterial = 0xFFFFFFFFu;
 
 // Little-endian appends and reads (every target we build for is little-endian).
@@ -70,7 +69,7 @@ struct NodeBytes {
 };
 
 NodeBytes node_bytes(const BuildResult& build, const std::vector<DifferentialPoint>& dps, double delta,
-                     DpEncoding encoding, const std::vector<Material>& table) {
+                     DpEncoding encoding, const std::vector<Material>& table, bool sized) {
   BuildResult part;
   part.kind = build.kind;
   part.grid = build.grid;
@@ -80,7 +79,7 @@ NodeBytes node_bytes(const BuildResult& build, const std::vector<DifferentialPoi
   part.bbox_min = build.bbox_min;
   part.bbox_max = build.bbox_max;
   part.dps = dps;
-  const std::vector<uint8_t> file = write_dp_file(part, encoding);
+  const std::vector<uint8_t> file = write_dp_file(part, encoding, sized);
   const std::string_view v1(reinterpret_cast<const char*>(file.data()), file.size());
   NodeBytes out;
   out.chunk_count = get<uint32_t>(v1, 16);
@@ -136,11 +135,17 @@ std::vector<uint8_t> write_dp_hierarchy_file(const BuildResult& build, DpEncodin
   h.bbox_max = build.bbox_max.cast<float>();
   h.eps = float(build.eps);
   h.delta = float(build.levels.front().delta);
-  // Every coarser DP is a DP of level 0 (nested), so level 0 holds every material.
+  // Level 0's materials first; a fitted hierarchy's coarser levels may keep a DP that level
+  // 0's fit dropped (fit_levels.h), so every level is looked through.
   if (encoding != DpEncoding::Raw)
-    for (const DifferentialPoint& d : levels.front())
-      if (std::find(h.materials.begin(), h.materials.end(), d.material) == h.materials.end())
-        h.materials.push_back(d.material);
+    for (const std::vector<DifferentialPoint>& level : levels)
+      for (const DifferentialPoint& d : level)
+        if (std::find(h.materials.begin(), h.materials.end(), d.material) == h.materials.end())
+          h.materials.push_back(d.material);
+  // One layout of records for the whole file: sizes in every node where any DP has one.
+  bool sized = false;
+  for (const std::vector<DifferentialPoint>& level : levels)
+    sized = sized || std::any_of(level.begin(), level.end(), [](const DifferentialPoint& d) { return d.explicit_size; });
 
   std::vector<NodeBytes> parts(nodes.size());
   const uint32_t header_bytes = uint32_t(header_size(h.materials.size(), levels.size(), nodes.size()));
@@ -153,7 +158,7 @@ std::vector<uint8_t> write_dp_hierarchy_file(const BuildResult& build, DpEncodin
     std::vector<DifferentialPoint> dps;
     dps.reserve(members[i].size());
     for (uint32_t k : members[i]) dps.push_back(levels[node.level][k]);
-    parts[i] = node_bytes(build, dps, build.levels[node.level].delta, encoding, h.materials);
+    parts[i] = node_bytes(build, dps, build.levels[node.level].delta, encoding, h.materials, sized);
     // One layout of records for the whole file (the sized-records flag, dp_file.h).
     if (flags_set && parts[i].flags != h.flags)
       throw InputError("hierarchy: nodes disagree on the sized-records flag");
@@ -231,7 +236,7 @@ DpHierarchyFile read_dp_hierarchy_file(std::string_view bytes, const std::string
   if (materials > bytes.size() / 6 || levels_at + 4 > header_bytes || header_bytes > bytes.size())
     fail(name, header_bytes > bytes.size() ? "truncated header" : "inconsistent header size", 60);
   const uint32_t level_count = get<uint32_t>(bytes, levels_at);
-  if (level_count < 1 || level_count > kMaxLevels) fail(name, "bad level count " + std::to_string(level_count), levels_at);
+  if (level_count < 1 || level_count > uint32_t(kMaxLevels)) fail(name, "bad level count " + std::to_string(level_count), levels_at);
   const uint64_t nodes_at = levels_at + 4 + kLevelBytes * level_count;
   if (nodes_at + 4 > header_bytes) fail(name, "inconsistent header size", 60);
   const uint32_t node_count = get<uint32_t>(bytes, nodes_at);

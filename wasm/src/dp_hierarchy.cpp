@@ -95,11 +95,14 @@ int start_doublings(double delta, double spacing) {
   return int(std::floor(std::log2(delta / (kStartSpacings * spacing))));
 }
 
-void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double delta) {
+double level_eps(double eps, int level) { return std::min(1.0, std::ldexp(eps, 2 * level)); }
+
+void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double grow_eps, double delta) {
   for (DifferentialPoint& d : dps) {
-    const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, eps, delta);
-    d.a = std::max(d.a, bound[0]);
-    d.b = std::max(d.b, bound[1]);
+    const Eigen::Vector2d grown = error_bound_extents(d.frame.ku, d.frame.kv, grow_eps, delta);
+    const Eigen::Vector2d bound = grow_eps == eps ? grown : error_bound_extents(d.frame.ku, d.frame.kv, eps, delta);
+    d.a = std::max(d.a, grown[0]);
+    d.b = std::max(d.b, grown[1]);
     d.explicit_size = d.a > bound[0] || d.b > bound[1];
   }
 }
@@ -120,12 +123,14 @@ std::vector<DpLevel> build_hierarchy(
     return simplify_level(part, shrink);
   };
   std::vector<DpLevel> out;
-  const size_t total = size_t(start) + size_t(levels), first_dps = dps.size();
+  const bool automatic = levels <= 0;
+  const size_t total = size_t(start) + size_t(automatic ? kMaxLevels : levels), first_dps = dps.size();
   for (size_t step = 0; step < total; ++step) {
     const auto t0 = Clock::now();
     DpLevel level;
-    level.delta = std::ldexp(delta, int(step) - start);
-    if (step > 0) grow_rectangles(dps, eps, level.delta);
+    const int k = int(step) - start;  // the level, negative below delta
+    level.delta = std::ldexp(delta, k);
+    if (step > 0) grow_rectangles(dps, eps, level_eps(eps, std::max(k, 0)), level.delta);
     HierarchyStep facts;
     facts.delta = level.delta;
     facts.tile_size = tiles.size > 0.0 ? step_tile_size(tiles.size, first_dps, dps.size(), tile_ring(level.delta)) : 0.0;
@@ -139,7 +144,10 @@ std::vector<DpLevel> build_hierarchy(
     facts.dps = level.dps.size();
     facts.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (steps) steps->push_back(facts);
-    if (step >= size_t(start)) out.push_back(std::move(level));
+    if (k < 0) continue;
+    if (automatic && k > 0 && double(level.dps.size()) > kStalledShare * double(out.back().dps.size())) break;
+    out.push_back(std::move(level));
+    if (automatic && k > 0 && double(out.back().dps.size()) * kCoarsestShare <= double(out.front().dps.size())) break;
   }
   return out;
 }

@@ -30,10 +30,25 @@ double median_spacing(const std::vector<Vec3>& points);
 // half a spacing 2.9 s.
 int start_doublings(double delta, double spacing);
 
-// Each rectangle grown to at least error_bound_extents(ku, kv, eps, delta) (never shrunk:
-// what a DP covered at the level below it still covers); explicit_size where it stays larger
-// than that bound, so the file stores it (§VI).
-void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double delta);
+// Level k's principal error: eps · 4^k, at most 1. With s = sqrt(2·eps − eps²) ≈ sqrt(2·eps)
+// the error-bound half-extent s/|k| (SPEC §1) doubles with delta only where eps quadruples:
+// at one eps, a curved surface's rectangles stop growing at s/|k| and the coarse levels keep
+// about as many DPs as level 0 (the teapot's 5th level held 52% of its first).
+double level_eps(double eps, int level);
+
+// Each rectangle grown to at least error_bound_extents(ku, kv, grow_eps, delta) (never shrunk:
+// what a DP covered at the level below it still covers); explicit_size where it is larger
+// than error_bound_extents(ku, kv, eps, delta), the rectangle a record without a size means
+// (docs/FORMAT.md), so the file stores it (§VI).
+void grow_rectangles(std::vector<DifferentialPoint>& dps, double eps, double grow_eps, double delta);
+
+// Automatic level counts (build_hierarchy with levels <= 0): levels are added until the
+// coarsest holds at most 1/kCoarsestShare of level 0's DPs, or a level keeps more than
+// kStalledShare of the one below it (that level is left out: it would cost its bytes and
+// draw no coarser), or there are kMaxLevels.
+constexpr double kCoarsestShare = 32.0;
+constexpr double kStalledShare = 0.8;
+constexpr int kMaxLevels = 16;
 
 // One step up: the paper's greedy loop (§IV-C) on `dps` as sized, rectangles shrunk by
 // `shrink` for it, the initial N(p) from overlap_neighbours. Returns the kept indices, ascending.
@@ -67,7 +82,8 @@ double tile_ring(double delta);
 // simplified once by `first_step` (the one-ring or grid neighbours of the input): step j
 // grows the rectangles to delta_0 · 2^j (grow_rectangles) and simplifies with simplify_level.
 // Each step is built in tiles (tiled_step), its seams checked against `checks`.
-// Returns the `levels` levels at delta · 2^k, k = 0 … levels − 1, finest first; the steps below
+// Returns the `levels` levels at delta · 2^k, k = 0 … levels − 1, finest first (levels <= 0:
+// as many as the rule at kCoarsestShare gives), level k sized with level_eps(eps, k); the steps below
 // `delta` only serve the build and are not kept (`steps`, if given, receives every step's
 // facts, finest first). Every level's DPs are a subset, by src, of the level before it.
 std::vector<DpLevel> build_hierarchy(

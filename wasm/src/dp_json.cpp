@@ -54,7 +54,12 @@ nlohmann::json build_report_json(const BuildResult& build, DpEncoding encoding, 
   j["workers"] = build.workers;
   if (!build.levels.empty()) {
     nlohmann::json levels = nlohmann::json::array(), steps = nlohmann::json::array();
-    for (const DpLevel& l : build.levels) levels.push_back({{"delta", l.delta}, {"dps", l.dps.size()}});
+    for (size_t k = 0; k < build.levels.size(); ++k) {
+      nlohmann::json l = {{"delta", build.levels[k].delta}, {"eps", level_eps(build.eps, int(k))},
+                          {"dps", build.levels[k].dps.size()}};
+      if (k < build.level_fit_dropped.size()) l["fit_dropped"] = build.level_fit_dropped[k];
+      levels.push_back(l);
+    }
     for (const HierarchyStep& s : build.steps)
       steps.push_back({{"delta", s.delta}, {"dps", s.dps}, {"ms", s.ms}, {"tile_size", s.tile_size},
                        {"tiles", s.tiles.tiles}, {"seam_added", s.tiles.seam_added},

@@ -84,6 +84,50 @@ TEST(DpHierarchy, EveryLevelIsHoleFreeNestedAndGrowing) {
   }
 }
 
+TEST(DpHierarchy, AutomaticLevelsFollowTheRuleAndFitKeepsEachHoleFree) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    const std::string bytes = obj_text(c.mesh.mesh);
+    BuildOptions options;
+    options.eps = c.eps;
+    options.delta = c.delta;
+    options.levels = 0;
+    options.fit = true;
+    const BuildResult r = build_differential_points(bytes, std::string(c.name) + ".obj", options);
+    const size_t n = r.levels.size();
+    ASSERT_GE(n, 2u);
+    ASSERT_EQ(r.level_fit_dropped.size(), n);
+    EXPECT_EQ(r.dps.size(), r.levels[0].dps.size());
+    // The unfitted counts decide the levels (dp_hierarchy.h): a step kept at most 80% of the
+    // one below it, and only the last level is at most 1/32 of level 0.
+    const size_t steps = r.steps.size(), first = size_t(r.start_doublings);
+    for (size_t k = 1; k < n; ++k) EXPECT_LE(double(r.steps[first + k].dps), kStalledShare * double(r.steps[first + k - 1].dps));
+    for (size_t k = 1; k + 1 < n; ++k) EXPECT_GT(double(r.steps[first + k].dps) * kCoarsestShare, double(r.steps[first].dps));
+    EXPECT_TRUE(steps == first + n + 1 || double(r.steps[first + n - 1].dps) * kCoarsestShare <= double(r.steps[first].dps));
+
+    MeshReadReport report;
+    TriMesh mesh = read_mesh(bytes, "m.obj", &report);
+    orient_outward(mesh);
+    const std::vector<OrientedPoint> dense = dense_mesh_samples(mesh);
+    for (size_t k = 0; k < n; ++k) {
+      SCOPED_TRACE("level " + std::to_string(k));
+      EXPECT_EQ(uncovered_samples(r.levels[k].dps, dense).size(), 0u);
+      EXPECT_EQ(r.levels[k].dps.size() + r.level_fit_dropped[k], r.steps[first + k].dps);
+      for (const auto& d : r.levels[k].dps) {
+        // Fitted rectangles stay within level k's error bound at eps_k (never beyond the
+        // vertex's cell where that made them larger).
+        const Eigen::Vector2d bound = error_bound_extents(d.frame.ku, d.frame.kv, level_eps(c.eps, int(k)), r.levels[k].delta);
+        EXPECT_GT(d.a, 0.0);
+        EXPECT_GT(d.b, 0.0);
+        if (!d.explicit_size) {
+          EXPECT_LE(d.a, bound[0]);
+          EXPECT_LE(d.b, bound[1]);
+        }
+      }
+    }
+  }
+}
+
 TEST(DpHierarchy, PatchesStayHoleFreeAndApart) {
   // The teapot's 32 patches at grid 24: levels never join DPs of two patches, and stay hole-free.
   const std::string bytes = read_test_model("teapot.bpt");
