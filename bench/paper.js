@@ -73,7 +73,7 @@ const log = (s) => process.stderr.write(s + '\n');
 /** Builds with the CLI (the WASM core); the report, the file's size and the wall time. */
 function build(model, file, flags) {
   const t0 = Date.now();
-  const out = execFileSync(process.execPath, [path.join(ROOT, 'bin/diffpoints.js'), 'build', model, '-o', file, ...flags, '--json'],
+  const out = execFileSync(process.execPath, [path.join(ROOT, 'bin/diffpoints.js'), 'build', model, '-o', file, '--levels', '1', ...flags, '--json'],
     { encoding: 'utf8', maxBuffer: 1 << 26 });
   const report = JSON.parse(out.trim().split('\n').pop());
   const stageMs = Object.values(report.timings_ms).reduce((a, b) => a + b, 0);

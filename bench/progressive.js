@@ -1,5 +1,5 @@
 // Progressive loading of version-2 files (DP hierarchies) in the app, headless Chromium
-// (issue 14): each model built with --levels N, downloaded at a throttled rate (10 Mbit/s by
+// (issue 14): each model built as `diffpoints build` does by default (or with --levels N), downloaded at a throttled rate (10 Mbit/s by
 // default). Held after 5, 10, 25, 50 and 100% of the bytes: PSNR against the complete
 // scene's frame of the same view (the reference here: every node in, no budget), holes (pixels
 // of the complete frame's silhouette, eroded by 2 px, that the frame leaves background), DPs
@@ -7,7 +7,7 @@
 // (with the whole model: nothing is drawn before every coarsest node is in), from the
 // node table: the byte where the last coarsest node ends.
 //
-//   node bench/progressive.js [--models teapot,bunny] [--levels 3] [--mbit 10]
+//   node bench/progressive.js [--models teapot,bunny] [--levels N] [--mbit 10]
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
@@ -17,7 +17,7 @@ import { pixelError } from '../web/render/image_error.js';
 import { markdownTable } from './markdown_table.js';
 import { decodeHierarchy } from '../format/dp_hierarchy_decoder.js';
 
-const { values } = parseArgs({ options: { models: { type: 'string', default: 'teapot,bunny' }, levels: { type: 'string', default: '3' }, mbit: { type: 'string', default: '10' } } });
+const { values } = parseArgs({ options: { models: { type: 'string', default: 'teapot,bunny' }, levels: { type: 'string' }, mbit: { type: 'string', default: '10' } } });
 const MODELS = { teapot: 'teapot.bpt', bunny: 'stanford-bunny.obj', igea: 'igea.ply', spot: 'spot.obj', fandisk: 'fandisk.obj' };
 const FRACTIONS = [0.05, 0.1, 0.25, 0.5, 1];
 const perSecond = (Number(values.mbit) * 1e6) / 8;
@@ -43,7 +43,7 @@ const rows = [];
 for (const name of values.models.split(',')) {
   const out = path.join(dir, `${name}.dp`);
   const t0 = performance.now();
-  const b = run(['build', path.join(modelDir, MODELS[name]), '-o', out, '--levels', values.levels]);
+  const b = run(['build', path.join(modelDir, MODELS[name]), '-o', out, ...(values.levels ? ['--levels', values.levels] : [])]);
   if (b.code !== 0) throw new Error(b.stderr);
   const buildS = (performance.now() - t0) / 1000;
   const file = readFileSync(out);

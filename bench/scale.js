@@ -122,7 +122,7 @@ for (const shape of shapes) {
     if (!existsSync(model)) writeFileSync(model, makeModel(shape, n));
     for (const levels of modes) {
       for (const workers of levels > 1 ? workerCounts : workerCounts.slice(0, 1)) {
-        const flags = levels > 1 ? ['--levels', String(levels), '--workers', String(workers)] : [];
+        const flags = levels > 1 ? ['--levels', String(levels), '--workers', String(workers)] : ['--levels', '1'];
         const nat = values['no-native'] ? null
           : run(native, [model, '-o', path.join(out, 'native.dp'), ...flags, ...(values['no-holes'] ? [] : ['--holes'])]);
         const wasm = values['no-wasm'] ? null : run('node', [cli, 'build', model, '-o', path.join(out, 'wasm.dp'), '--json', ...flags]);

@@ -42,7 +42,8 @@ export async function buildCommand(argv) {
   }
   if (values.eps !== undefined) options.eps = parseNumber('--eps', values.eps);
   if (values.delta !== undefined) options.delta = parseNumber('--delta', values.delta);
-  if (values.levels !== undefined) options.levels = parseNumber('--levels', values.levels, { integer: true });
+  // The hierarchy by default, as many levels as docs/HIERARCHY.md's rule gives (0 to the core).
+  options.levels = values.levels === undefined ? 0 : parseNumber('--levels', values.levels, { integer: true });
   if (values.workers !== undefined) {
     options.workers = parseNumber('--workers', values.workers, { integer: true });
     if (options.workers < 1 || options.workers > 256) throw new UsageError(`--workers must be in [1, 256], got '${values.workers}'`);

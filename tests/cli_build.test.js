@@ -68,9 +68,9 @@ test('a mesh builds with one DP per vertex and the enlarged sizes stored', () =>
   assert.equal(taubin.code, 0, taubin.stderr);
 });
 
-test('build simplifies by default and reports before and after', () => {
+test('build simplifies by default and reports before and after (the flat file)', () => {
   const out = path.join(dir, 'fandisk.dp');
-  const r = run(['build', path.join(models, 'fandisk.obj'), '-o', out, '--json']);
+  const r = run(['build', path.join(models, 'fandisk.obj'), '-o', out, '--levels', '1', '--json']);
   assert.equal(r.code, 0, r.stderr);
   const report = lastJsonLine(r.stdout);
   assert.equal(report.dps_before, 6475);

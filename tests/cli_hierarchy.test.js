@@ -33,9 +33,22 @@ test('build --levels 3 reports its levels, nodes, memory and steps', () => {
   assert.equal(typeof report.timings_ms.simplify, 'number');
 });
 
-test('the default build is still the flat version-1 file', () => {
+test('the default build is a hierarchy by the level rule; --levels 1 is the flat version-1 file', () => {
+  const auto = path.join(dir, 'auto.dp');
+  const a = run(['build', model, '-o', auto, '--delta', '0.1', '--eps', '0.05', '--json']);
+  assert.equal(a.code, 0, a.stderr);
+  const report = lastJsonLine(a.stdout);
+  assert.equal(readFileSync(auto).readUInt16LE(4), 2);
+  const dps = report.hierarchy.levels.map((l) => l.dps);
+  assert.equal(report.levels, dps.length);
+  assert.ok(dps.length >= 2 && dps.length <= 16, String(dps));
+  // the rule (docs/HIERARCHY.md): stop once the coarsest is at most 1/32 of level 0, never
+  // keeping a level of more than 80% of the one below it
+  for (let k = 1; k < dps.length; k++) assert.ok(dps[k] <= 0.8 * dps[k - 1], String(dps));
+  for (let k = 1; k < dps.length - 1; k++) assert.ok(32 * dps[k] > dps[0], String(dps));
+  report.hierarchy.levels.forEach((l, k) => assert.equal(l.eps, Math.min(1, 0.05 * 4 ** k)));
   const flat = path.join(dir, 'flat.dp');
-  const r = run(['build', model, '-o', flat, '--json']);
+  const r = run(['build', model, '-o', flat, '--levels', '1', '--json']);
   assert.equal(r.code, 0, r.stderr);
   assert.equal(lastJsonLine(r.stdout).levels, 1);
   assert.equal(lastJsonLine(r.stdout).nodes, 0);

@@ -96,7 +96,7 @@ test('a compressed file cut short streams every whole chunk, with the values of 
 test('build --compress writes a compressed file; --raw with --compress is refused', () => {
   const dir = tempDir();
   const out = path.join(dir, 'spot.dp');
-  const r = run(['build', path.join(models, 'spot.obj'), '--compress', '-o', out, '--json']);
+  const r = run(['build', path.join(models, 'spot.obj'), '--compress', '--levels', '1', '-o', out, '--json']);
   assert.equal(r.code, 0, r.stderr);
   assert.equal(JSON.parse(r.stdout).encoding, 'compressed');
   assert.equal(decodeDP(readFileSync(out)).header.encodingName, 'compressed');

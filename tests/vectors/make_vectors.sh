@@ -6,12 +6,12 @@ set -euo pipefail
 cd "$(dirname "$0")"
 models=../fixtures/models
 cli=../../bin/diffpoints.js
-node $cli build $models/teapot.bpt --grid 3 -o teapot_grid3_packed.dp >/dev/null
-node $cli build $models/teapot.bpt --grid 3 --raw -o teapot_grid3_raw.dp >/dev/null
-node $cli build $models/teapot.bpt --grid 4 --fit -o teapot_grid4_fit_packed.dp >/dev/null
-node $cli build $models/teapot.bpt --grid 4 --fit --compress -o teapot_grid4_fit_compressed.dp >/dev/null
-node $cli build $models/suzanne.obj -o suzanne_packed.dp >/dev/null
-node $cli build $models/suzanne.obj --compress -o suzanne_compressed.dp >/dev/null
-node $cli build $models/suzanne.obj --no-simplify --raw -o suzanne_raw.dp >/dev/null
+node $cli build $models/teapot.bpt --grid 3 --levels 1 -o teapot_grid3_packed.dp >/dev/null
+node $cli build $models/teapot.bpt --grid 3 --raw --levels 1 -o teapot_grid3_raw.dp >/dev/null
+node $cli build $models/teapot.bpt --grid 4 --fit --levels 1 -o teapot_grid4_fit_packed.dp >/dev/null
+node $cli build $models/teapot.bpt --grid 4 --fit --compress --levels 1 -o teapot_grid4_fit_compressed.dp >/dev/null
+node $cli build $models/suzanne.obj --levels 1 -o suzanne_packed.dp >/dev/null
+node $cli build $models/suzanne.obj --compress --levels 1 -o suzanne_compressed.dp >/dev/null
+node $cli build $models/suzanne.obj --no-simplify --raw --levels 1 -o suzanne_raw.dp >/dev/null
 node make_order_vectors.js
 for f in *.dp; do node $cli inspect "$f" --points > "${f%.dp}.jsonl"; done
