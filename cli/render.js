@@ -257,6 +257,7 @@ export async function renderCommand(argv) {
       doubleSided: values['double-sided'], up: values.up, shading: values.shading, tent,
       clip: values['no-clip'] ? false : undefined,
     }]);
+    if (res.stats.incomplete) process.stderr.write(`diffpoints render: ${positionals[0]} is incomplete, coarser levels stand in: ${res.stats.incomplete}\n`);
     await writePNG(values.output, width, height, res.rgba, {
       Software: 'diffpoints render',
       'diffpoints:render': JSON.stringify({ input: path.basename(positionals[0]), mode: values.mode, size: values.size, scale, view: values.view ?? null, up: values.up, primitives: res.stats.primitives }),

@@ -4,6 +4,7 @@
 // any of its finer nodes is missing: no hole at any moment of a download. The same rule as
 // drawn_cut in wasm/src/dp_node_table.cpp.
 import { NO_PARENT } from './dp_header_v2.js';
+import { pickRecords } from './dp_records.js';
 
 /** Children of each node (indices, ascending). */
 export function nodeChildren(nodes) {
@@ -49,4 +50,13 @@ export function cutRecords(nodes, nodeDps, cut) {
     }
   }
   return out;
+}
+
+/**
+ * What a viewer draws of a version-2 file with no budget, as one set of arrays (dp_records.js):
+ * the cut's records once each per level. On a complete file that is level 0.
+ */
+export function cutDps(nodes, present, nodeDps) {
+  const cut = drawnCut(nodes, present);
+  return pickRecords(cutRecords(nodes, nodeDps, cut).map(({ node, k }) => [nodeDps[node], k]));
 }

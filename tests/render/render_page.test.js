@@ -124,6 +124,35 @@ test('CLI: render <model> --mode reference draws the model, framed as its .dp', 
   assert.equal(run(['render', file, '-o', dp, '--mode', 'reference']).code, 2, 'a .dp needs its --model for the reference');
 });
 
+test('CLI: render draws a version-2 file: level 0 when complete, the cut when cut short', () => {
+  const dir = tempDir();
+  const spot = path.join(models, 'spot.obj');
+  const size = ['--size', '120x90', '--frames', '0'];
+  const file = path.join(dir, 'spot.dp'), cut = path.join(dir, 'cut.dp');
+  const b = run(['build', spot, '-o', file, '--levels', '3', '--json']);
+  assert.equal(b.code, 0, b.stderr);
+  const levels = JSON.parse(b.stdout.trim().split('\n').pop()).hierarchy.levels;
+  const png = path.join(dir, 'whole.png'), ref = path.join(dir, 'ref.png');
+  let r = run(['render', file, '-o', png, '--json', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  assert.equal(JSON.parse(r.stdout).primitives, levels[0].dps);
+  assert.equal(r.stderr, '');
+  assert.equal(run(['render', spot, '-o', ref, '--mode', 'reference', ...size]).code, 0);
+  const c = JSON.parse(run(['compare', png, ref, '--json']).stdout);
+  assert.ok(c.holes < 0.01 * c.referencePixels, `${c.holes} holes`);
+  // a partial download: the coarser levels stand in, and stderr says so
+  const bytes = readFileSync(file);
+  const header = JSON.parse(run(['inspect', file]).stdout);
+  const firstFine = header.nodes.find((n) => n.level === 0);
+  writeFileSync(cut, bytes.subarray(0, firstFine.offset + 1));
+  r = run(['render', cut, '-o', png, '--json', ...size]);
+  assert.equal(r.code, 0, r.stderr);
+  assert.match(r.stderr, /incomplete, coarser levels stand in/);
+  const drawn = run(['inspect', cut, '--points']).stdout.trim().split('\n').length - 1;
+  assert.equal(JSON.parse(r.stdout).primitives, drawn);
+  assert.ok(drawn < levels[0].dps, String(drawn));
+});
+
 // Two open surfaces, each seen from its concave side (all back faces) and from its convex
 // side: a bowl (a triangulated hemisphere, wound and oriented outwards) from above and
 // below, and a dish (one bicubic Bézier patch, z = (x² + y²) / 2, whose n = Su × Sv points

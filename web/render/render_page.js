@@ -9,7 +9,8 @@
 //   name, for the format), background ([r,g,b] 0..255), doubleSided, splat options,
 //   lights (see rigFor), shininess, ambient.
 import * as THREE from 'three';
-import { DPDecoder } from '../../format/dp_decoder.js';
+import { cutDps } from '../../format/dp_cut.js';
+import { DPFileDecoder } from '../../format/dp_file_decoder.js';
 import { concatChunks } from '../../format/dp_records.js';
 import { analyticScene } from './analytic.js';
 import { makeCamera, parseView } from './view.js';
@@ -74,16 +75,19 @@ async function loadDPs(src) {
   const res = await fetch(src);
   if (!res.ok) throw new Error(`${src}: HTTP ${res.status}`);
   const total = Number(res.headers.get('content-length')) || undefined;
-  const dec = new DPDecoder({ totalBytes: total });
+  const dec = new DPFileDecoder({ totalBytes: total });
   const chunks = [];
   const reader = res.body.getReader();
   for (;;) {
     const { done, value } = await reader.read();
     if (done) break;
-    for (const c of dec.feed(value)) chunks.push(c);
+    chunks.push(...dec.feed(value).chunks);
   }
   dec.end();
-  return { header: dec.header, dps: concatChunks(chunks) };
+  const v2 = dec.hierarchy;
+  // version 2: the cut, level 0 where the file is complete
+  const dps = v2 ? cutDps(v2.nodes, v2.present, v2.nodeDps) : concatChunks(chunks);
+  return { header: dec.header, dps, incomplete: dec.incomplete };
 }
 
 
@@ -119,7 +123,7 @@ async function loadScene(p) {
     out = { dps: sc.dps, bboxMin: sc.meta.bboxMin, bboxMax: sc.meta.bboxMax, meshFn: sc.mesh, header: null };
   } else if (p.src) {
     const f = await loadDPs(p.src);
-    out = { dps: f.dps, bboxMin: f.header.bboxMin, bboxMax: f.header.bboxMax, meshFn: null, header: f.header };
+    out = { dps: f.dps, bboxMin: f.header.bboxMin, bboxMax: f.header.bboxMax, meshFn: null, header: f.header, incomplete: f.incomplete };
   } else {
     throw new Error('give src (a .dp URL) or scene');
   }
@@ -135,13 +139,14 @@ async function prepare(p) {
   if (!MODES.includes(mode)) throw new Error(`unknown mode '${mode}' (${MODES.join(' ')})`);
   const view = typeof p.view === 'object' && p.view ? p.view : parseView(p.view);
   const bg = p.background ?? [0, 0, 0];
-  const { dps, bboxMin, bboxMax, meshFn } = await loadScene(p);
+  const { dps, bboxMin, bboxMax, meshFn, incomplete } = await loadScene(p);
   const r = getRenderer(width, height);
   const camera = makeCamera(bboxMin, bboxMax, view, width / height, p.up ?? 'y');
   const rig = rigFor(camera, p);
   const doubleSided = p.doubleSided === true || p.doubleSided === 'true';
   const sort = !(p.sort === false || p.sort === 'false');
   const stats = { mode, primitives: dps.count };
+  if (incomplete) stats.incomplete = incomplete; // a version-2 file cut short: its cut is drawn
   let draw;
   if (DP_MODES.includes(mode) || DEBUG_MODES.includes(mode)) {
     const normalMaps = createNormalMapTexture(r, { format: p.mapFormat ?? 'half' });
