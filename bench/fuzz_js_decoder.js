@@ -1,13 +1,15 @@
 #!/usr/bin/env node
-// Seeded mutation fuzzer for the JS .dp decoder (format/dp_decoder.js), the same
-// mutations as wasm/tools/dp_fuzz.cpp: crashes (any error other than DPFormatError), hangs
-// (a decode over 1 s) and wrong accepts (a file that differs from its seed but decodes).
+// Seeded mutation fuzzer for the JS .dp decoder (format/dp_file_decoder.js: version 1's
+// chunk stream and version 2's node table and nodes), the same mutations as
+// wasm/tools/dp_fuzz.cpp: crashes (any error other than DPFormatError), hangs (a decode over
+// 1 s) and wrong accepts (a file that differs from its seed but decodes whole; a version-2
+// file that stops at a bad node is refused there, as a partial download opens).
 // With --reseal every checksum is rewritten after mutating (wasm/tests/dp_mutations.h), so
 // the damage reaches the record decoders; a file that then decodes counts as decoded.
 //   node bench/fuzz_js_decoder.js [--reseal] <iterations> <seed.dp>...
 import { readFileSync } from 'node:fs';
 import { crc32 } from '../format/crc32.js';
-import { decodeDP } from '../format/dp_decoder.js';
+import { DPFileDecoder } from '../format/dp_file_decoder.js';
 import { DPFormatError } from '../format/dp_format_error.js';
 
 const args = process.argv.slice(2);
@@ -17,8 +19,15 @@ if (!iterations || !files.length) {
   console.error('usage: node bench/fuzz_js_decoder.js [--reseal] <iterations> <seed.dp>...');
   process.exit(2);
 }
+// The whole file, either version; a version-2 file must also have every node (endWhole).
+function decodeWhole(bytes) {
+  const dec = new DPFileDecoder({ totalBytes: bytes.length });
+  dec.feed(bytes);
+  dec.endWhole();
+}
+
 const seeds = files.map((f) => new Uint8Array(readFileSync(f)));
-for (const s of seeds) decodeDP(s);
+for (const s of seeds) decodeWhole(s);
 
 // xorshift64*: reproducible runs.
 let state = 20031n;
@@ -70,7 +79,7 @@ for (let i = 0; i < Number(iterations); i++) {
   if (same(file, seed)) { unchanged++; continue; }
   const t0 = performance.now();
   try {
-    decodeDP(file);
+    decodeWhole(file);
     if (reseal) decoded++;
     else wrongAccepts++;
   } catch (e) {
