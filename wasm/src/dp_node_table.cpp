@@ -40,12 +40,9 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
   while (d0 < 10 && double(levels.back().size()) / std::pow(4.0, d0) > double(kNodeTargetDps)) ++d0;
   // One depth deeper a finer level, but never cells narrower than twice the reach of the
   // level's 90th-percentile DP (where rectangles stop shrinking, at curvature or a mesh's
-  // cells, the ring would copy a DP into ever more cells), nor holding fewer than about
-  // kNodeLeastDps DPs, nor deeper than 21 (63-bit codes).
+  // cells, the ring would copy a DP into ever more cells), nor deeper than 21 (63-bit codes).
   std::vector<int> depth(count);
   for (int k = count - 1; k >= 0; --k) {
-    int fill = 0;
-    while (fill < kMaxDepth && double(levels[k].size()) / std::pow(4.0, fill + 1) >= double(kNodeLeastDps)) ++fill;
     std::vector<double> reach;
     for (const DifferentialPoint& d : levels[k]) reach.push_back(dp_reach(d));
     int cap = kMaxDepth;
@@ -54,7 +51,7 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
       const double r90 = reach[reach.size() * 9 / 10];
       if (r90 > 0.0) cap = std::clamp(int(std::floor(std::log2(side / (2.0 * r90)))), 0, kMaxDepth);
     }
-    const int wanted = k == count - 1 ? std::min(d0, cap) : std::min({depth[k + 1] + 1, cap, fill});
+    const int wanted = k == count - 1 ? std::min(d0, cap) : std::min(depth[k + 1] + 1, cap);
     depth[k] = k == count - 1 ? wanted : std::max(wanted, depth[k + 1]);
   }
   // (level, cell code) → node, coarsest level first; std::map keeps each level in Morton order.

@@ -17,11 +17,6 @@ constexpr uint32_t kNoParent = 0xFFFFFFFFu;
 constexpr size_t kDpNodeBytes = 44;
 // The coarsest level's cells are made small enough to hold about this many DPs each.
 constexpr size_t kNodeTargetDps = 4096;
-// A finer level goes a depth deeper only while its cells still hold about this many DPs:
-// a cell of N DPs on a surface copies about 6/sqrt(N) of them in from its ring (a reach of
-// about 1.5 spacings on each of four sides of a cell sqrt(N) spacings wide), and every node
-// costs its 44 bytes in the header before the first node can arrive.
-constexpr size_t kNodeLeastDps = 1024;
 
 struct DpNode {
   uint32_t parent = kNoParent;  // index in the table; parents come before their children
