@@ -225,7 +225,7 @@ constexpr double kMeshTileSide = 181.0;
 // the model fits in one tile: the mesh is then made whole and built as always.
 bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOptions& o, const ProgressFn& progress,
                          StageClock& clock, BuildResult& r) {
-  if (o.levels <= 1 || !o.simplify || o.fit) return false;
+  if (!hierarchical(o)) return false;
   std::vector<uint32_t> used;
   {
     std::vector<char> is_used(soup.points.size(), 0);
@@ -287,7 +287,9 @@ bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOpt
   flip = facts.flip;
   r.mesh_report.nonmanifold_faces = facts.nonmanifold_faces;
   note_repairs(soup, r.mesh_report);
+  // Both need the whole mesh (its faces cut into pieces, four a triangle and sixteen).
   if (o.reference) r.mesh_report.notes.push_back("no reference geometry: the model is built in tiles");
+  if (o.fit) r.mesh_report.notes.push_back("not fitted (--fit): the model is built in tiles");
   clock.lap("tiles");
   std::vector<HierarchyStep> tile_steps(size_t(mo.steps));
   for (size_t j = 0; j < tile_steps.size(); ++j) {

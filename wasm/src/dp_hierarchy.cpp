@@ -145,8 +145,11 @@ std::vector<DpLevel> build_hierarchy(
     if (step == 0 && !first_step) {
       level.dps = dps;  // step 0 was built by the caller
     } else {
-      level.dps = subset(dps, tiled_step(dps, grid, tile_ring(level.delta), step == 0 ? first_step : later_step,
-                                         checks, tiles.workers, tile_progress, &facts.tiles));
+      std::vector<uint32_t> kept = tiled_step(dps, grid, tile_ring(level.delta), step == 0 ? first_step : later_step,
+                                              checks, tiles.workers, tile_progress, &facts.tiles);
+      if (checks)  // every step: a hole left below delta would stay in every level above it
+        kept = mend_holes(dps, kept, checks, facts.tiles.holes_mended, facts.tiles.holes_unmended);
+      level.dps = subset(dps, kept);
       dps = level.dps;
     }
     facts.dps = level.dps.size();

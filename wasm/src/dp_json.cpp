@@ -63,6 +63,7 @@ nlohmann::json build_report_json(const BuildResult& build, DpEncoding encoding, 
     for (const HierarchyStep& s : build.steps)
       steps.push_back({{"delta", s.delta}, {"dps", s.dps}, {"ms", s.ms}, {"tile_size", s.tile_size},
                        {"tiles", s.tiles.tiles}, {"seam_added", s.tiles.seam_added},
+                       {"holes_mended", s.tiles.holes_mended}, {"holes_unmended", s.tiles.holes_unmended},
                        {"seam_uncovered", s.tiles.seam_uncovered}});
     j["hierarchy"] = {{"start_doublings", build.start_doublings}, {"levels", levels}, {"steps", steps}};
   }

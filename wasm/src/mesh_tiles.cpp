@@ -134,7 +134,7 @@ TileOutcome build_tile(const MeshSoup& soup, const std::vector<uint32_t>& faces,
   std::vector<DifferentialPoint>().swap(dps);
   // The later steps on what the tile kept, as build_hierarchy makes them.
   for (int j = 1; j < o.steps; ++j) {
-    grow_rectangles(out.kept.dps, o.eps, std::ldexp(o.delta, j));
+    grow_rectangles(out.kept.dps, o.eps, o.eps, std::ldexp(o.delta, j));
     keep(simplify_level(out.kept.dps, o.shrink));
   }
 

@@ -1,10 +1,10 @@
 #include "tiled_step.h"
 
 #include <algorithm>
-#include <iterator>
 #include <limits>
 #include <utility>
 
+#include "dp_centre_tree.h"
 #include "tile_pool.h"
 
 namespace dp {
@@ -57,62 +57,126 @@ std::vector<size_t> mend_tile(const std::vector<const DifferentialPoint*>& candi
 
 TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& kept, const CheckSamples& checks,
                       TiledStepFacts& facts) {
-  // The union: each DP as the tile holding its centre decided.
-  std::vector<std::pair<uint32_t, const DifferentialPoint*>> chosen;
-  size_t busy = 0;
-  for (size_t t = 0; t < kept.size(); ++t) {
-    busy += !kept[t].ids.empty();
-    for (size_t k = 0; k < kept[t].ids.size(); ++k)
-      if (grid.tile_of(kept[t].dps[k].x) == t) chosen.push_back({kept[t].ids[k], &kept[t].dps[k]});
-  }
-  std::sort(chosen.begin(), chosen.end());
-  const auto in_union = [&](uint32_t id) {
-    const auto it = std::lower_bound(chosen.begin(), chosen.end(), std::make_pair(id, (const DifferentialPoint*)nullptr));
-    return it != chosen.end() && it->first == id;
-  };
   facts = TiledStepFacts{};
-  facts.tiles = busy;
-  std::vector<std::pair<uint32_t, const DifferentialPoint*>> taken;
-  if (busy > 1 && checks) {
-    std::vector<DifferentialPoint> union_dps;
-    union_dps.reserve(chosen.size());
-    for (const auto& c : chosen) union_dps.push_back(*c.second);
+  // The union: each DP as the tile holding its centre decided. Each tile then keeps only its
+  // candidates for mending (the ring DPs it kept that their own tile did not), so the DPs are
+  // held about once, not once per copy: a big model's first steps hold millions.
+  TileKept out;
+  {
+    std::vector<std::pair<uint32_t, std::pair<uint32_t, uint32_t>>> chosen;  // id, (tile, k)
+    for (size_t t = 0; t < kept.size(); ++t) {
+      facts.tiles += !kept[t].ids.empty();
+      for (size_t k = 0; k < kept[t].ids.size(); ++k)
+        if (grid.tile_of(kept[t].dps[k].x) == t) chosen.push_back({kept[t].ids[k], {uint32_t(t), uint32_t(k)}});
+    }
+    std::sort(chosen.begin(), chosen.end());
+    out.ids.reserve(chosen.size());
+    out.dps.reserve(chosen.size());
+    for (const auto& [id, at] : chosen) {
+      out.ids.push_back(id);
+      out.dps.push_back(kept[at.first].dps[at.second]);
+    }
+  }
+  const bool mend = facts.tiles > 1 && bool(checks);
+  for (TileKept& tile : kept) {
+    TileKept candidates;
+    if (mend)
+      for (size_t k = 0; k < tile.ids.size(); ++k)
+        if (!std::binary_search(out.ids.begin(), out.ids.end(), tile.ids[k])) {
+          candidates.ids.push_back(tile.ids[k]);
+          candidates.dps.push_back(tile.dps[k]);
+        }
+    tile = std::move(candidates);
+  }
+  if (mend) {
     // Only the uncovered border samples are held: a model's border bands hold millions.
-    const CoverTest test(union_dps);
     std::vector<std::vector<OrientedPoint>> uncovered(kept.size());
-    for (const OrientedPoint& y : checks([&](const OrientedPoint& y) {
-           return near_inner_border(grid, grid.tile_of(y.x), y.x, ring) && !test.covered(y); }))
-      uncovered[grid.tile_of(y.x)].push_back(y);
+    {
+      const CoverTest test(out.dps);
+      for (const OrientedPoint& y : checks([&](const OrientedPoint& y) {
+             return near_inner_border(grid, grid.tile_of(y.x), y.x, ring) && !test.covered(y); }))
+        uncovered[grid.tile_of(y.x)].push_back(y);
+    }
     // Every tile is mended against the union alone, so the order of the tiles does not matter.
+    std::vector<std::pair<uint32_t, const DifferentialPoint*>> taken;
     for (size_t t = 0; t < kept.size(); ++t) {
       if (uncovered[t].empty()) continue;
-      std::vector<uint32_t> ids;
       std::vector<const DifferentialPoint*> candidates;
-      for (size_t k = 0; k < kept[t].ids.size(); ++k)
-        if (!in_union(kept[t].ids[k])) {
-          ids.push_back(kept[t].ids[k]);
-          candidates.push_back(&kept[t].dps[k]);
-        }
-      for (size_t k : mend_tile(candidates, uncovered[t], facts.seam_uncovered)) taken.push_back({ids[k], candidates[k]});
+      for (const DifferentialPoint& d : kept[t].dps) candidates.push_back(&d);
+      for (size_t k : mend_tile(candidates, uncovered[t], facts.seam_uncovered))
+        taken.push_back({kept[t].ids[k], candidates[k]});
     }
     // A DP two tiles took back counts once, as the first tile (in tile order) sized it.
     std::stable_sort(taken.begin(), taken.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     taken.erase(std::unique(taken.begin(), taken.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
                 taken.end());
     facts.seam_added = taken.size();
-  }
-  std::vector<std::pair<uint32_t, const DifferentialPoint*>> all;
-  all.reserve(chosen.size() + taken.size());
-  std::merge(chosen.begin(), chosen.end(), taken.begin(), taken.end(), std::back_inserter(all),
-             [](const auto& a, const auto& b) { return a.first < b.first; });
-  TileKept out;
-  out.ids.reserve(all.size());
-  out.dps.reserve(all.size());
-  for (const auto& a : all) {
-    out.ids.push_back(a.first);
-    out.dps.push_back(*a.second);
+    TileKept merged;
+    merged.ids.reserve(out.ids.size() + taken.size());
+    merged.dps.reserve(out.ids.size() + taken.size());
+    size_t k = 0;
+    for (const auto& [id, d] : taken) {
+      for (; k < out.ids.size() && out.ids[k] < id; ++k) {
+        merged.ids.push_back(out.ids[k]);
+        merged.dps.push_back(out.dps[k]);
+      }
+      merged.ids.push_back(id);
+      merged.dps.push_back(*d);
+    }
+    for (; k < out.ids.size(); ++k) {
+      merged.ids.push_back(out.ids[k]);
+      merged.dps.push_back(out.dps[k]);
+    }
+    out = std::move(merged);
   }
   std::vector<TileKept>().swap(kept);
+  return out;
+}
+
+std::vector<uint32_t> mend_holes(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& kept,
+                                 const CheckSamples& checks, size_t& mended, size_t& unmended) {
+  mended = unmended = 0;
+  std::vector<DifferentialPoint> kept_dps = subset(dps, kept);
+  std::vector<OrientedPoint> holes;
+  {
+    const CoverTest test(kept_dps);
+    holes = checks([&](const OrientedPoint& y) { return !test.covered(y); });
+  }
+  if (holes.empty()) return kept;
+  std::vector<uint32_t> rest;  // the candidates: the step's DPs it did not keep
+  std::vector<DifferentialPoint> rest_dps;
+  for (uint32_t i = 0, k = 0; i < dps.size(); ++i) {
+    if (k < kept.size() && kept[k] == i) {
+      ++k;
+      continue;
+    }
+    rest.push_back(i);
+    rest_dps.push_back(dps[i]);
+  }
+  std::vector<uint32_t> taken;
+  if (!rest.empty()) {
+    const double radius_sq = cover_radius_sq(rest_dps);
+    const DpCentreCloud cloud{rest_dps};
+    DpCentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    std::vector<std::pair<size_t, double>> near;
+    nanoflann::SearchParams sorted;
+    sorted.sorted = true;
+    for (const OrientedPoint& y : holes) {
+      if (std::any_of(taken.begin(), taken.end(), [&](uint32_t r) { return covers(rest_dps[r], y); })) continue;
+      tree.radiusSearch(y.x.data(), radius_sq, near, sorted);
+      const auto hit = std::find_if(near.begin(), near.end(), [&](const auto& n) { return covers(rest_dps[n.first], y); });
+      if (hit == near.end()) ++unmended;
+      else taken.push_back(uint32_t(hit->first));
+    }
+  } else {
+    unmended = holes.size();
+  }
+  std::vector<uint32_t> out = kept;
+  for (uint32_t r : taken) out.push_back(rest[r]);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  mended = out.size() - kept.size();
   return out;
 }
 

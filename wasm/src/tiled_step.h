@@ -30,6 +30,8 @@ struct TiledStepFacts {
   size_t tiles = 0;           // tiles with DPs
   size_t seam_added = 0;      // DPs taken back along borders
   size_t seam_uncovered = 0;  // border samples that no kept DP of their tile covers
+  size_t holes_mended = 0;    // DPs taken back anywhere (mend_holes)
+  size_t holes_unmended = 0;  // samples no DP of the step covers
 };
 
 // What one tile kept: ids ascending (the step's numbering of its DPs), dps[k] the DP of
@@ -44,6 +46,15 @@ struct TileKept {
 // Ascending by id. Consumes `kept`.
 TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& kept, const CheckSamples& checks,
                       TiledStepFacts& facts);
+
+// A level's holes, mended: every dense sample (`checks`, all of them) that the DPs at `kept`
+// (ascending) leave uncovered takes back, from the DPs of `dps` not kept, the nearest one that
+// covers it, unless one taken back already does. The greedy loop's tests (§IV-C) are local and
+// approximate, and a scan's irregular faces can slip between rectangles it keeps; this makes
+// each level hole-free on its own wherever the step's DPs could cover it. Returns the indices
+// with those added, ascending; `mended` counts them, `unmended` the samples no DP covers.
+std::vector<uint32_t> mend_holes(const std::vector<DifferentialPoint>& dps, const std::vector<uint32_t>& kept,
+                                 const CheckSamples& checks, size_t& mended, size_t& unmended);
 
 // The kept indices of `dps`, ascending; no mending where `checks` is empty.
 std::vector<uint32_t> tiled_step(const std::vector<DifferentialPoint>& dps, const TileGrid& grid, double ring,

@@ -38,14 +38,19 @@ std::vector<Case> cases() {
   return out;
 }
 
+BuildOptions case_options(const Case& c, int levels) {
+  BuildOptions options;
+  options.eps = c.eps;
+  options.delta = c.delta;
+  options.levels = levels;
+  return options;
+}
+
 TEST(DpHierarchy, EveryLevelIsHoleFreeNestedAndGrowing) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     const std::string bytes = obj_text(c.mesh.mesh);
-    BuildOptions options;
-    options.eps = c.eps;
-    options.delta = c.delta;
-    options.levels = 3;
+    const BuildOptions options = case_options(c, 3);
     const BuildResult r = build_differential_points(bytes, std::string(c.name) + ".obj", options);
     ASSERT_EQ(r.levels.size(), 3u);
     EXPECT_GE(r.start_doublings, 1);
@@ -88,10 +93,7 @@ TEST(DpHierarchy, AutomaticLevelsFollowTheRuleAndFitKeepsEachHoleFree) {
   for (const Case& c : cases()) {
     SCOPED_TRACE(c.name);
     const std::string bytes = obj_text(c.mesh.mesh);
-    BuildOptions options;
-    options.eps = c.eps;
-    options.delta = c.delta;
-    options.levels = 0;
+    BuildOptions options = case_options(c, 0);
     options.fit = true;
     const BuildResult r = build_differential_points(bytes, std::string(c.name) + ".obj", options);
     const size_t n = r.levels.size();
