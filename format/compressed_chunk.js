@@ -1,14 +1,19 @@
 // Decoder of the compressed chunk coding (the .dp encoding 2; docs/FORMAT.md "Compressed
 // chunk"), the twin of wasm/src/dp_compressed_chunk.cpp: per chunk, one rANS table a field,
-// a rANS stream of value tokens, then the tokens' low bits. Each DP is predicted from the one
-// before it: positions on the 16-bit grid, the frame as a quaternion step, curvature, rho and
-// size codes as differences. Frames are computed with the C++ decoder's operations in its
-// order, so both decoders agree to the bit.
+// a rANS stream of value tokens, then the tokens' low bits. Each DP is predicted from a
+// reference, one of the last 128 DPs: positions on the 16-bit grid against the reference's
+// osculating paraboloid, the frame as a quaternion step against the turn its curvatures
+// predict, curvature, rho and size codes as differences. Every value a prediction uses is
+// computed with the C++ decoder's operations in its order, so both decoders agree to the bit.
 
-const MODEL = 0;
+const MODEL = 1;
+// the payload's second byte (dp_compressed_chunk.cpp Mode): references, or each DP
+// predicted from the previous one (no reference symbols)
+const [PREVIOUS, MODES] = [1, 2];
 const TOKENS = 72;
-const CONTEXTS = 11;
-const [STEP, POS, POS_N, ROT, CURV, RHO, WIDTH, HEIGHT] = [0, 1, 3, 4, 7, 8, 9, 10];
+const CONTEXTS = 12;
+const [STEP, REF, POS, POS_N, ROT, CURV, RHO, WIDTH, HEIGHT] = [0, 1, 2, 4, 5, 8, 9, 10, 11];
+const WINDOW = 128; // a power of two: the ring of reference states
 const SCALE_BITS = 12;
 const TOTAL = 1 << SCALE_BITS;
 const LOW = 1 << 23;
@@ -20,17 +25,33 @@ const LOG_RANGE = 16;
 // Per context: the symbol of every slot, and each symbol's frequency and cumulative start.
 const slotSymbol = new Uint8Array(CONTEXTS * TOTAL);
 const freqOf = new Uint16Array(CONTEXTS * TOKENS), startOf = new Uint16Array(CONTEXTS * TOKENS);
-// |ku| · diagonal of every magnitude code, computed once (outputs only: no prediction uses it)
+// |ku| · diagonal of every magnitude code, computed once
 let curvatureTable = null;
+
+// e^y for |y| ≤ 16 with + and × only, as the C++ coder computes it (predictions use it)
+function expExactlyRepeatable(y) {
+  const t = y / 1048576;
+  let e = 1 + t * (1 + t * (0.5 + t * (1 / 6 + t * (1 / 24))));
+  for (let k = 0; k < 20; k++) e *= e;
+  return e;
+}
+
+// round half up, clamped to ±limit, 0 for NaN (dp_compressed_chunk.cpp round_clamped)
+const roundClamped = (v, limit) => (v === v ? Math.min(limit, Math.max(-limit, Math.floor(v + 0.5))) : 0);
+
+// The ring of reference states, a typed array a field (no per-DP objects).
+const ringQ = new Int32Array(3 * WINDOW), ringF = new Float64Array(4 * WINDOW), ringK = new Float64Array(2 * WINDOW);
+const ringC = new Int32Array(5 * WINDOW); // curv, negative, rho, w, h
+const coderState = new Uint32Array(2); // the rANS state x, the low bits' buffer
 
 /** The fewest bytes a compressed payload of `count` DPs can take (a bit a DP, the writer pads). */
 export function compressedMinPayload(count) {
-  return Math.max(Math.ceil(count / 8), 1 + CONTEXTS + 1 + 4);
+  return Math.max(Math.ceil(count / 8), 2 + CONTEXTS + 1 + 4);
 }
 
 /** The most: a field's token and low bits take at most 43 bits, plus the tables. */
 export function compressedMaxPayload(count) {
-  return 1 + CONTEXTS * (1 + 2 * TOKENS) + 5 + 4 + Math.ceil((count * CONTEXTS * 43) / 8);
+  return 2 + CONTEXTS * (1 + 2 * TOKENS) + 5 + 4 + Math.ceil((count * CONTEXTS * 43) / 8);
 }
 
 /**
@@ -58,6 +79,8 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     return fail(p - start, 'malformed varint in a compressed chunk');
   };
   if (u8() !== MODEL) fail(0, 'unknown compressed chunk model');
+  const mode = u8();
+  if (mode >= MODES) fail(1, 'unknown compressed chunk mode');
   const used = new Uint8Array(CONTEXTS);
   for (let c = 0; c < CONTEXTS; c++) {
     const at = p - start;
@@ -82,26 +105,32 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
   const rEnd = p + streamBytes;
   let over = false;
   const next = () => (rp < rEnd ? bytes[rp++] : ((over = true), 0));
-  let x = next() * 2 ** 24 + next() * 2 ** 16 + next() * 2 ** 8 + next();
-  if (x < LOW || x >= 2 ** 31) { over = true; x = LOW; }
-  let bp = rEnd, bitbuf = 0, bitcnt = 0, bitsOver = false;
-  const bits = (n) => { // n ≤ 23: bitbuf stays below 2^31
+  // The rANS state and the bit buffer reach 2^31: held in a typed array, not in variables the
+  // closures share (V8 would box every such value as a heap number, a garbage a symbol).
+  const st = coderState;
+  st[0] = next() * 2 ** 24 + next() * 2 ** 16 + next() * 2 ** 8 + next();
+  if (st[0] < LOW || st[0] >= 2 ** 31) { over = true; st[0] = LOW; }
+  st[1] = 0;
+  let bp = rEnd, bitcnt = 0, bitsOver = false;
+  const bits = (n) => { // n ≤ 23: the buffer stays below 2^31
     while (bitcnt < n) {
-      bitbuf |= (bp < end ? bytes[bp] : ((bitsOver = true), 0)) << bitcnt;
+      st[1] |= (bp < end ? bytes[bp] : ((bitsOver = true), 0)) << bitcnt;
       bp++;
       bitcnt += 8;
     }
-    const v = bitbuf & ((1 << n) - 1);
-    bitbuf >>>= n;
+    const buf = st[1];
+    st[1] = buf >>> n;
     bitcnt -= n;
-    return v;
+    return buf & ((1 << n) - 1);
   };
   const value = (c) => {
     if (used[c] === 0) fail(streamAt, 'compressed chunk codes a field its tables leave out');
+    let x = st[0];
     const slot = x & (TOTAL - 1);
     const t = slotSymbol[c * TOTAL + slot];
     x = freqOf[c * TOKENS + t] * (x >>> SCALE_BITS) + slot - startOf[c * TOKENS + t];
     while (x < LOW) x = (x << 8) | next();
+    st[0] = x;
     if (t < 16) return t;
     const b = 4 + ((t - 16) >> 1), m = 2 | ((t - 16) & 1);
     if (b - 1 <= 23) return m * (1 << (b - 1)) + bits(b - 1);
@@ -110,44 +139,74 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
   };
   const unzig = (z) => (z % 2 === 1 ? -(z + 1) / 2 : z / 2);
 
-  // typed arrays: plain arrays of doubles would box every value they hold
   if (curvatureTable === null) {
     curvatureTable = new Float64Array(CURV_CODES + 1);
-    for (let m = 1; m <= CURV_CODES; m++) curvatureTable[m] = Math.exp(((m - 1) / (CURV_CODES - 1)) * 2 * LOG_RANGE - LOG_RANGE);
+    for (let m = 1; m <= CURV_CODES; m++) curvatureTable[m] = expExactlyRepeatable(((m - 1) / (CURV_CODES - 1)) * 2 * LOG_RANGE - LOG_RANGE);
   }
-  const lo = Float64Array.from(h.bboxMin);
-  const ext = Float64Array.of(h.bboxMax[0] - lo[0], h.bboxMax[1] - lo[1], h.bboxMax[2] - lo[2]);
-  const q = Int32Array.of(32768, 32768, 32768), dq = new Float64Array(3), g = new Float64Array(3);
-  let fw = 1, fx = 0, fy = 0, fz = 0; // the frame's quaternion
-  let curv = 0, negative = false, rho = 255, pw = 0, ph = 128, src = firstSrc;
+  const lo0 = h.bboxMin[0], lo1 = h.bboxMin[1], lo2 = h.bboxMin[2];
+  const e0 = h.bboxMax[0] - lo0, e1 = h.bboxMax[1] - lo1, e2 = h.bboxMax[2] - lo2;
+  const diagonal = Math.sqrt(e0 * e0 + e1 * e1 + e2 * e2); // the C++ order (not Math.hypot)
+  const TURN = 2 * ROT_STEP;
+  let src = firstSrc, at = 0, filled = 0;
   for (let k = 0; k < count; k++) {
     if (k > 0) {
       src += value(STEP) + 1;
       if (src >= h.sampleCount) fail(streamAt, 'bad source index');
     }
     o.src[k] = src;
-    // the two axes across the previous frame's normal, then the one along it, predicted to
-    // keep the step in that frame's tangent plane (grid units; the C++ order of operations)
-    g[0] = 2 * (fx * fz + fw * fy) * ext[0];
-    g[1] = 2 * (fy * fz - fw * fx) * ext[1];
-    g[2] = (1 - 2 * (fx * fx + fy * fy)) * ext[2];
-    let axis = 0;
-    for (let c = 1; c < 3; c++) if (Math.abs(g[c]) > Math.abs(g[axis])) axis = c;
-    for (let c = 0, t = 0; c < 3; c++) if (c !== axis) dq[c] = unzig(value(POS + t++));
+    // the reference: the chunk-start state, or one of the last WINDOW DPs
+    let q0 = 32768, q1 = 32768, q2 = 32768, fw = 1, fx = 0, fy = 0, fz = 0, rku = 0, rkv = 0;
+    let curv = 0, negative = 0, rho = 255, pw = 0, ph = 128;
+    if (filled > 0) {
+      const back = mode === PREVIOUS ? 0 : value(REF);
+      if (back >= filled) fail(streamAt, 'compressed reference before the chunk\'s first DP');
+      const r = (at - 1 - back + 2 * WINDOW) & (WINDOW - 1);
+      q0 = ringQ[3 * r]; q1 = ringQ[3 * r + 1]; q2 = ringQ[3 * r + 2];
+      fw = ringF[4 * r]; fx = ringF[4 * r + 1]; fy = ringF[4 * r + 2]; fz = ringF[4 * r + 3];
+      rku = ringK[2 * r]; rkv = ringK[2 * r + 1];
+      curv = ringC[5 * r]; negative = ringC[5 * r + 1]; rho = ringC[5 * r + 2]; pw = ringC[5 * r + 3]; ph = ringC[5 * r + 4];
+    }
+    // the reference's axes (dp_compressed_chunk.cpp axes_of)
+    const u0 = 1 - 2 * (fy * fy + fz * fz), u1 = 2 * (fx * fy + fw * fz), u2 = 2 * (fx * fz - fw * fy);
+    const v0 = 2 * (fx * fy - fw * fz), v1 = 1 - 2 * (fx * fx + fz * fz), v2 = 2 * (fy * fz + fw * fx);
+    const g0 = 2 * (fx * fz + fw * fy) * e0, g1 = 2 * (fy * fz - fw * fx) * e1, g2 = (1 - 2 * (fx * fx + fy * fy)) * e2;
+    // the two axes across the reference's normal, then the one along it, predicted to put
+    // the step on the reference's paraboloid (normal_axis, along_normal)
+    const axis = Math.abs(g1) > Math.abs(g0) ? (Math.abs(g2) > Math.abs(g1) ? 2 : 1) : Math.abs(g2) > Math.abs(g0) ? 2 : 0;
+    let d0 = 0, d1 = 0, d2 = 0;
+    if (axis !== 0) d0 = unzig(value(POS));
+    if (axis !== 1) d1 = unzig(value(axis === 0 ? POS : POS + 1));
+    if (axis !== 2) d2 = unzig(value(POS + 1));
+    const ga = axis === 0 ? g0 : axis === 1 ? g1 : g2;
     let along = 0;
-    if (g[axis] !== 0) {
-      let sum = 0;
-      for (let c = 0; c < 3; c++) if (c !== axis) sum += g[c] * dq[c];
-      along = Math.min(65535, Math.max(-65535, Math.floor(-sum / g[axis] + 0.5)));
+    if (ga !== 0) {
+      let sum = 0, s0 = d0, s1 = d1, s2 = d2;
+      if (axis !== 0) sum += g0 * d0;
+      if (axis !== 1) sum += g1 * d1;
+      if (axis !== 2) sum += g2 * d2;
+      if (axis === 0) s0 = -sum / ga; else if (axis === 1) s1 = -sum / ga; else s2 = -sum / ga;
+      const t0 = (s0 * e0) / 65535, t1 = (s1 * e1) / 65535, t2 = (s2 * e2) / 65535;
+      const a = 0 + t0 * u0 + t1 * u1 + t2 * u2, b = 0 + t0 * v0 + t1 * v1 + t2 * v2;
+      const height = 0.5 * (rku * a * a + rkv * b * b);
+      along = roundClamped((65535 * height - sum) / ga, 65535);
     }
-    dq[axis] = unzig(value(POS_N)) + along;
-    for (let c = 0; c < 3; c++) {
-      const v = q[c] + dq[c];
-      if (v < 0 || v > 65535) fail(streamAt, 'compressed position off the 16-bit grid');
-      q[c] = v;
-      o.position[3 * k + c] = lo[c] + (v / 65535) * ext[c];
+    const dn = unzig(value(POS_N)) + along;
+    if (axis === 0) d0 = dn; else if (axis === 1) d1 = dn; else d2 = dn;
+    q0 += d0; q1 += d1; q2 += d2;
+    if (q0 < 0 || q0 > 65535 || q1 < 0 || q1 > 65535 || q2 < 0 || q2 > 65535) {
+      fail(streamAt, 'compressed position off the 16-bit grid');
     }
-    const ri = unzig(value(ROT)), rj = unzig(value(ROT + 1)), rk = unzig(value(ROT + 2));
+    const i3 = 3 * k;
+    o.position[i3] = lo0 + (q0 / 65535) * e0;
+    o.position[i3 + 1] = lo1 + (q1 / 65535) * e1;
+    o.position[i3 + 2] = lo2 + (q2 / 65535) * e2;
+    // the turn the reference's curvatures predict for the step (predicted_turn), then the
+    // coded step from it
+    const t0 = (d0 * e0) / 65535, t1 = (d1 * e1) / 65535, t2 = (d2 * e2) / 65535;
+    const a = 0 + t0 * u0 + t1 * u1 + t2 * u2, b = 0 + t0 * v0 + t1 * v1 + t2 * v2;
+    const ri = roundClamped((rkv * b) / TURN, ROT_MAX) + unzig(value(ROT));
+    const rj = roundClamped(-(rku * a) / TURN, ROT_MAX) + unzig(value(ROT + 1));
+    const rk = unzig(value(ROT + 2));
     if (Math.abs(ri) > ROT_MAX || Math.abs(rj) > ROT_MAX || Math.abs(rk) > ROT_MAX) {
       fail(streamAt, 'compressed frame step out of range');
     }
@@ -159,7 +218,6 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     const nz = fw * dz + fx * dy - fy * dx + fz * 1;
     const inv = 1 / Math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
     fw = nw * inv; fx = nx * inv; fy = ny * inv; fz = nz * inv;
-    const i3 = 3 * k;
     o.u[i3] = 1 - 2 * (fy * fy + fz * fz); o.u[i3 + 1] = 2 * (fx * fy + fw * fz); o.u[i3 + 2] = 2 * (fx * fz - fw * fy);
     o.v[i3] = 2 * (fx * fy - fw * fz); o.v[i3 + 1] = 1 - 2 * (fx * fx + fz * fz); o.v[i3 + 2] = 2 * (fy * fz + fw * fx);
     o.n[i3] = 2 * (fx * fz + fw * fy); o.n[i3 + 1] = 2 * (fy * fz - fw * fx); o.n[i3 + 2] = 1 - 2 * (fx * fx + fy * fy);
@@ -168,28 +226,36 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     if (m < 0 || m > CURV_CODES) fail(streamAt, 'compressed curvature code out of range');
     if (m === 0 && cv % 2 === 1) fail(streamAt, 'compressed curvature: a sign on a flat DP');
     curv = m;
-    negative = negative !== (cv % 2 === 1);
+    negative ^= cv & 1;
     const r = rho + unzig(value(RHO));
     if (r < 0 || r > 255) fail(streamAt, 'compressed rho code out of range');
     rho = r;
-    const mag = curvatureTable[m] / h.diagonal;
-    const ku = negative ? -mag : mag;
+    const mag = m === 0 ? 0 : curvatureTable[m] / diagonal;
+    const ku = m === 0 ? 0 : negative ? -mag : mag, kv = ((rho / 255) * 2 - 1) * ku; // +0 when flat, as C++
     o.ku[k] = ku;
-    o.kv[k] = ((rho / 255) * 2 - 1) * ku;
-    if (!h.sizedRecords) continue;
-    const wc = pw + unzig(value(WIDTH));
-    if (wc < 0 || wc > 255) fail(streamAt, 'compressed width code out of range');
-    pw = wc;
-    w[k] = wc;
-    if (wc === 0) continue;
-    const hc = ph + unzig(value(HEIGHT));
-    if (hc < 1 || hc > 255) fail(streamAt, 'compressed height code out of range');
-    ph = hc;
-    hcode[k] = hc;
+    o.kv[k] = kv;
+    if (h.sizedRecords) {
+      const wc = pw + unzig(value(WIDTH));
+      if (wc < 0 || wc > 255) fail(streamAt, 'compressed width code out of range');
+      pw = wc;
+      w[k] = wc;
+      if (wc !== 0) {
+        const hc = ph + unzig(value(HEIGHT));
+        if (hc < 1 || hc > 255) fail(streamAt, 'compressed height code out of range');
+        ph = hc;
+        hcode[k] = hc;
+      }
+    }
+    ringQ[3 * at] = q0; ringQ[3 * at + 1] = q1; ringQ[3 * at + 2] = q2;
+    ringF[4 * at] = fw; ringF[4 * at + 1] = fx; ringF[4 * at + 2] = fy; ringF[4 * at + 3] = fz;
+    ringK[2 * at] = ku; ringK[2 * at + 1] = kv;
+    ringC[5 * at] = curv; ringC[5 * at + 1] = negative; ringC[5 * at + 2] = rho; ringC[5 * at + 3] = pw; ringC[5 * at + 4] = ph;
+    at = (at + 1) & (WINDOW - 1);
+    if (filled < WINDOW) filled++;
   }
-  let zeros = bitbuf === 0;
+  let zeros = st[1] === 0;
   for (let i = bp; i < end && zeros; i++) zeros = bytes[i] === 0;
-  if (over || rp !== rEnd || x !== LOW || bitsOver || !zeros) {
+  if (over || rp !== rEnd || st[0] !== LOW || bitsOver || !zeros) {
     fail(streamAt, 'compressed chunk stream disagrees with its DP count');
   }
 }

@@ -4,9 +4,12 @@
 /** s = sqrt(2 eps - eps^2) and the eps/delta rectangle of SPEC §1. */
 export function rectangleFromCurvature(ku, kv, eps, delta) {
   const s = Math.sqrt(2 * eps - eps * eps);
-  const a = ku === 0 ? delta : Math.min(delta, s / Math.abs(ku));
-  const b = kv === 0 ? delta : Math.min(delta, s / Math.abs(kv));
-  return [a, b];
+  return [halfWidth(ku, s, delta), halfWidth(kv, s, delta)];
+}
+
+/** One half-extent of that rectangle for curvature k, s as above: min(delta, s/|k|). */
+export function halfWidth(k, s, delta) {
+  return k === 0 ? delta : Math.min(delta, s / Math.abs(k));
 }
 
 /** rho = kv / ku in [-1, 1]; 1 where both curvatures vanish (SPEC §1). */

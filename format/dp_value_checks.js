@@ -11,7 +11,8 @@ export function headerValueProblem(h) {
   return null;
 }
 
-const unitish = (x, y, z) => Math.abs(Math.hypot(x, y, z) - 1) <= FRAME_TOLERANCE; // false for NaN
+// false for NaN; f32 components cannot overflow a double's square (Math.hypot is slower)
+const unitish = (x, y, z) => Math.abs(Math.sqrt(x * x + y * y + z * z) - 1) <= FRAME_TOLERANCE;
 
 /**
  * Why DP k of a decoded chunk `o` breaks the header's bounds (non-finite or outside the
@@ -24,8 +25,9 @@ export function dpValueProblem(o, k, h) {
     const x = o.position[3 * k + c];
     if (!(x >= h.bboxMin[c] - slack && x <= h.bboxMax[c] + slack)) return 'position outside the bounding box';
   }
-  const [ux, uy, uz] = o.u.subarray(3 * k, 3 * k + 3), [vx, vy, vz] = o.v.subarray(3 * k, 3 * k + 3);
-  const [nx, ny, nz] = o.n.subarray(3 * k, 3 * k + 3);
+  const i = 3 * k, u = o.u, v = o.v, n = o.n; // no subarrays: this runs for every DP
+  const ux = u[i], uy = u[i + 1], uz = u[i + 2], vx = v[i], vy = v[i + 1], vz = v[i + 2];
+  const nx = n[i], ny = n[i + 1], nz = n[i + 2];
   const handed = nx * (uy * vz - uz * vy) + ny * (uz * vx - ux * vz) + nz * (ux * vy - uy * vx);
   if (!unitish(ux, uy, uz) || !unitish(vx, vy, vz) || !unitish(nx, ny, nz) ||
       !(Math.abs(ux * vx + uy * vy + uz * vz) <= FRAME_TOLERANCE) || !(handed >= 1 - FRAME_TOLERANCE)) {

@@ -3,7 +3,7 @@
 // and fitted files a size byte (two where the rectangle is stored).
 import { DP_PACKED_BYTES } from './dp_constants.js';
 import { decodeAngleAbout, decodeCurvature, decodeExtent, decodeOctahedral, unorm8 } from './dp_quantisation.js';
-import { rectangleFromCurvature } from './dp_rectangle.js';
+import { halfWidth } from './dp_rectangle.js';
 import { recordCoding } from './record_coding.js';
 
 function readPackedRecord(r, o, k, h, material) {
@@ -42,13 +42,26 @@ export function sizeAndColour(o, k, w, hb, h, mat) {
     o.diffuse[3 * k + c] = mat.diffuse[c];
     o.specular[3 * k + c] = mat.specular[c];
   }
-  if (w === 0) {
-    [o.a[k], o.b[k]] = rectangleFromCurvature(o.ku[k], o.kv[k], h.eps, h.delta);
+  if (w === 0) { // no arrays or powers per DP: this runs for every DP
+    const s = Math.sqrt(2 * h.eps - h.eps * h.eps);
+    o.a[k] = halfWidth(o.ku[k], s, h.delta);
+    o.b[k] = halfWidth(o.kv[k], s, h.delta);
     return;
   }
-  o.a[k] = decodeExtent(w, h.delta);
-  o.b[k] = decodeExtent(hb, h.delta);
+  const extent = extentsOf(h.delta);
+  o.a[k] = extent[w];
+  o.b[k] = extent[hb];
   o.sized[k] = 1;
+}
+
+// decodeExtent of every code for the last delta asked about
+let extentDelta = NaN, extentTable = null;
+function extentsOf(delta) {
+  if (delta !== extentDelta) {
+    extentTable = Float64Array.from({ length: 256 }, (_, c) => decodeExtent(c, delta));
+    extentDelta = delta;
+  }
+  return extentTable;
 }
 
 export const packedCoding = recordCoding({

@@ -35,6 +35,19 @@ test('the vectors cover the three encodings, both source kinds and fitted parame
   for (const f of fitted) assert.ok(expected(f).points.some((p) => p.sized), `${f}: a fitted DP with a stored size`);
 });
 
+test('the compressed vectors cover both prediction modes (docs/FORMAT.md "Compressed chunk")', () => {
+  const modes = new Set();
+  for (const f of vectors.filter((name) => expected(name).header.encoding === 'compressed')) {
+    const bytes = readFileSync(path.join(dir, f)), view = new DataView(bytes.buffer, bytes.byteOffset);
+    // each chunk's payload opens with the model byte, then the mode byte
+    for (let c = 0, at = view.getUint32(60, true); c < view.getUint32(16, true); c++, at += 20 + view.getUint32(at, true)) {
+      assert.equal(bytes[at + 20], 1, `${f}: model`);
+      modes.add(bytes[at + 21]);
+    }
+  }
+  assert.deepEqual([...modes].sort(), [0, 1]);
+});
+
 for (const file of vectors) {
   const bytes = readFileSync(path.join(dir, file));
   const want = expected(file);
@@ -69,6 +82,8 @@ test('teapot_grid3_material_return.dp holds what it pins: a material that comes 
 const REFUSED = {
   // two consecutive chunks of one material, the second's sources lower
   'teapot_grid3_source_order.dp': { cpp: /source indices out of order/, js: /source index 0 does not increase/ },
+  // the first compressed coding (model 0, replaced before a release): an unknown model now
+  'compressed_model_0.dp': { cpp: /unknown compressed chunk model/, js: /unknown compressed chunk model/ },
   // 2^24 + 1 materials: refused from the first 64 bytes
   'material_count_cap.dp': {
     cpp: /material_count 16777217 is more than a file may hold \(16777216\) \(at byte 56\)/,

@@ -2,6 +2,7 @@
 # Regenerates the cross-language test vectors: small .dp files and the C++ decoder's view of
 # each (inspect --points: the header line, then one JSON object per DP); refused/ holds files
 # both decoders must refuse (tests/dp_vectors.test.js says why each).
+# refused/compressed_model_0.dp is kept as written by the first compressed coding (model 0).
 set -euo pipefail
 cd "$(dirname "$0")"
 models=../fixtures/models

@@ -12,19 +12,28 @@ namespace dp {
 namespace {
 
 // The fields, one rANS table each, in the order a DP's symbols are coded.
-// Positions: the two axes across the previous DP's normal, then the one along it.
-enum Context : uint8_t { kStep, kPosT1, kPosT2, kPosN, kRotU, kRotV, kRotN, kCurv, kRho, kWidth, kHeight, kContexts };
+// Positions: the two axes across the reference DP's normal, then the one along it.
+enum Context : uint8_t {
+  kStep, kRef, kPosT1, kPosT2, kPosN, kRotU, kRotV, kRotN, kCurv, kRho, kWidth, kHeight, kContexts
+};
 
-constexpr uint8_t kModel = 0;       // the payload's first byte: this coding
+constexpr uint8_t kModel = 1;       // the payload's first byte: this coding
+// The payload's second byte, what a DP is predicted from (the writer tries both and keeps the
+// smaller payload): its reference, or the previous DP, with no reference symbols (where
+// source order says more than nearness, as on coarse meshes whose vertices come in rings).
+enum Mode : uint8_t { kReference, kPrevious, kModes };
 constexpr int kTokens = 72;         // value tokens: 0…15 literal, then 2 a power of two (below)
 constexpr int kCurvCodes = 16384;   // |ku|·diagonal: code m in 1…16384 over e^±16
 constexpr double kLogRange = 16.0;
-// Frame steps: a quaternion (1, s·i, s·j, s·k) about the previous frame's axes, s = kRotStep,
+// Frame steps: a quaternion (1, s·i, s·j, s·k) about the reference frame's axes, s = kRotStep,
 // turns by 2·atan(s·|(i, j, k)|); half a step on each of two axes moves u or n by
 // √2·kRotStep rad = 0.567°, and a search of the nearest steps keeps larger turns (whose
 // axes have moved) within 0.6°.
 constexpr double kRotStep = 0.0070;
 constexpr int32_t kRotMax = 1 << 23;
+// A DP is predicted from one of the last kWindow DPs of its chunk (its reference, coded as
+// how far back it lies): the nearest, not merely the previous in source order.
+constexpr int kWindow = 128;
 
 // A value as a token and its low bits: v < 16 is its own token; else with b = ⌊log2 v⌋ the
 // token 16 + 2(b − 4) + (the bit below the top one), then the b − 1 bits below that.
@@ -44,6 +53,13 @@ Token tokenise(uint32_t v) {
 uint32_t zigzag(int64_t r) { return uint32_t(r >= 0 ? 2 * r : -2 * r - 1); }
 int64_t unzigzag(uint32_t z) { return (z & 1) ? -int64_t(z >> 1) - 1 : int64_t(z >> 1); }
 
+// v rounded half up and clamped to ±limit (0 for NaN: a damaged file's predictions stay
+// integers).
+int64_t round_clamped(double v, double limit) {
+  if (!(v == v)) return 0;
+  return int64_t(std::clamp(std::floor(v + 0.5), -limit, limit));
+}
+
 // Hamilton product a ⊗ b, quaternions as (w, x, y, z); the JS decoder computes every
 // decoded frame with the same operations in the same order, so both agree to the bit.
 void qmul(const double a[4], const double b[4], double out[4]) {
@@ -53,37 +69,49 @@ void qmul(const double a[4], const double b[4], double out[4]) {
   out[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
 }
 
-// What both sides know before a DP: the previous DP's codes and frame (chunk start: the box
-// centre, the identity frame, a flat plane, no size).
-struct Prediction {
+// e^y for |y| ≤ 16 with + and × only (four Taylor terms of e^(y/2^20), squared 20 times,
+// relative error about 1e-10): std::exp and Math.exp may differ in the last bit, and the
+// decoded curvature feeds the next DP's predictions, which both decoders must share.
+double exp_exactly_repeatable(double y) {
+  const double t = y / 1048576.0;
+  double e = 1.0 + t * (1.0 + t * (0.5 + t * (1.0 / 6.0 + t * (1.0 / 24.0))));
+  for (int k = 0; k < 20; ++k) e *= e;
+  return e;
+}
+
+// |ku| · diagonal of every magnitude code (FORMAT.md).
+const std::vector<double>& curvature_table() {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(kCurvCodes + 1, 0.0);
+    for (int m = 1; m <= kCurvCodes; ++m) t[m] = exp_exactly_repeatable((m - 1) / double(kCurvCodes - 1) * 2 * kLogRange - kLogRange);
+    return t;
+  }();
+  return table;
+}
+
+// The box the positions are quantised against, as both sides read it from the header, and
+// its diagonal summed in a fixed order (Eigen's norm and Math.hypot may round differently).
+struct Grid {
+  double lo[3], ext[3], diagonal;
+  explicit Grid(const CodecFrame& f) {
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = f.bbox_min[c];
+      ext[c] = f.bbox_max[c] - f.bbox_min[c];
+    }
+    diagonal = std::sqrt(ext[0] * ext[0] + ext[1] * ext[1] + ext[2] * ext[2]);
+  }
+};
+
+// What both sides know of a decoded DP, and what the next DPs are predicted from (chunk
+// start: the box centre, the identity frame, a flat DP, no size).
+struct State {
   int32_t q[3] = {32768, 32768, 32768};
   double frame[4] = {1, 0, 0, 0};
-  int32_t curv = 0;  // magnitude code, 0 flat
-  bool negative = false;
+  double ku = 0, kv = 0;  // decoded, world units
+  int32_t curv = 0;       // magnitude code, 0 flat
+  bool negative = false;  // the sign of the last non-flat ku
   int32_t rho = 255;
   int32_t w = 0, h = 128;
-  uint32_t src = 0;
-
-  // The axis most along the previous frame's normal (in grid units) and the step along it
-  // that keeps a step (dq) on the other two axes in that frame's tangent plane, rounded half
-  // up; JS computes the same in the same order.
-  int normal_axis(const Vec3& extent, double g[3]) const {
-    const double w = frame[0], x = frame[1], y = frame[2], z = frame[3];
-    const double n[3] = {2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)};
-    int axis = 0;
-    for (int c = 0; c < 3; ++c) {
-      g[c] = n[c] * extent[c];
-      if (std::abs(g[c]) > std::abs(g[axis])) axis = c;
-    }
-    return axis;
-  }
-  static int64_t along_normal(const double g[3], int axis, const int64_t dq[3]) {
-    if (g[axis] == 0) return 0;
-    double sum = 0;
-    for (int c = 0; c < 3; ++c)
-      if (c != axis) sum += g[c] * double(dq[c]);
-    return int64_t(std::clamp(std::floor(-sum / g[axis] + 0.5), -65535.0, 65535.0));
-  }
 
   // The frame after a step (i, j, k); what decode_frame gives.
   void step_frame(const int32_t r[3]) {
@@ -95,17 +123,76 @@ struct Prediction {
   }
 };
 
-// The unit quaternion's frame: u, v, n the rotated x, y, z axes.
-void frame_of(const double q[4], PrincipalFrame& f) {
+// The unit quaternion's axes u, v, n: the rotated x, y, z axes.
+void axes_of(const double q[4], double u[3], double v[3], double n[3]) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
-  f.u = Vec3(1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y));
-  f.v = Vec3(2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x));
-  f.n = Vec3(2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y));
+  u[0] = 1 - 2 * (y * y + z * z), u[1] = 2 * (x * y + w * z), u[2] = 2 * (x * z - w * y);
+  v[0] = 2 * (x * y - w * z), v[1] = 1 - 2 * (x * x + z * z), v[2] = 2 * (y * z + w * x);
+  n[0] = 2 * (x * z + w * y), n[1] = 2 * (y * z - w * x), n[2] = 1 - 2 * (x * x + y * y);
+}
+
+void frame_of(const double q[4], PrincipalFrame& f) {
+  double u[3], v[3], n[3];
+  axes_of(q, u, v, n);
+  f.u = Vec3(u[0], u[1], u[2]);
+  f.v = Vec3(v[0], v[1], v[2]);
+  f.n = Vec3(n[0], n[1], n[2]);
+}
+
+// The reference's local coordinates (a, b) along u, v of a step of dq grid codes.
+void tangent_coordinates(const State& r, const Grid& g, const double dq[3], double& a, double& b) {
+  double u[3], v[3], n[3];
+  axes_of(r.frame, u, v, n);
+  a = 0, b = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double d = dq[c] * g.ext[c] / 65535.0;
+    a += d * u[c];
+    b += d * v[c];
+  }
+}
+
+// The axis most along the reference's normal in grid units (g_c = n_c · extent_c), and
+// the step along it that puts a step on the other two axes on the reference's osculating
+// paraboloid, h = (ku a² + kv b²)/2 along n (SPEC §1's second-order surface), with (a, b)
+// taken from the step in the tangent plane.
+int normal_axis(const State& r, const Grid& grid, double g[3]) {
+  double u[3], v[3], n[3];
+  axes_of(r.frame, u, v, n);
+  int axis = 0;
+  for (int c = 0; c < 3; ++c) {
+    g[c] = n[c] * grid.ext[c];
+    if (std::abs(g[c]) > std::abs(g[axis])) axis = c;
+  }
+  return axis;
+}
+
+int64_t along_normal(const State& r, const Grid& grid, const double g[3], int axis, const int64_t dq[3]) {
+  if (g[axis] == 0) return 0;
+  double sum = 0, step[3];
+  for (int c = 0; c < 3; ++c)
+    if (c != axis) sum += g[c] * double(dq[c]), step[c] = double(dq[c]);
+  step[axis] = -sum / g[axis];
+  double a, b;
+  tangent_coordinates(r, grid, step, a, b);
+  const double height = 0.5 * (r.ku * a * a + r.kv * b * b);
+  return round_clamped((65535.0 * height - sum) / g[axis], 65535.0);
+}
+
+// The frame step the reference's curvatures predict for a step dq: the normal turns by
+// −(ku a, kv b) in the reference's frame (the paraboloid's normal), a rotation about
+// (kv b, −ku a, 0) whose quaternion is about (1, ω/2); u is not predicted to twist.
+void predicted_turn(const State& r, const Grid& grid, const int64_t dq[3], int32_t p[3]) {
+  const double step[3] = {double(dq[0]), double(dq[1]), double(dq[2])};
+  double a, b;
+  tangent_coordinates(r, grid, step, a, b);
+  p[0] = int32_t(round_clamped(r.kv * b / (2 * kRotStep), kRotMax));
+  p[1] = int32_t(round_clamped(-(r.ku * a) / (2 * kRotStep), kRotMax));
+  p[2] = 0;
 }
 
 double curvature_of(int32_t m, bool negative, double diagonal) {
   if (m == 0) return 0.0;
-  const double k = std::exp((m - 1) / double(kCurvCodes - 1) * 2 * kLogRange - kLogRange) / diagonal;
+  const double k = curvature_table()[m] / diagonal;
   return negative ? -k : k;
 }
 
@@ -115,6 +202,22 @@ int32_t curvature_code(double ku, double diagonal) {
   const double t = std::clamp((std::log(m) + kLogRange) / (2 * kLogRange), 0.0, 1.0);
   return int32_t(1 + std::lround(t * (kCurvCodes - 1)));
 }
+
+// A ring of the last kWindow decoded states; back = 0 is the latest.
+class Window {
+ public:
+  const State& back(int k) const { return ring_[(at_ - 1 - k + 2 * kWindow) % kWindow]; }
+  void push(const State& s) {
+    ring_[at_] = s;
+    at_ = (at_ + 1) % kWindow;
+    size_ = std::min(size_ + 1, kWindow);
+  }
+  int size() const { return size_; }
+
+ private:
+  State ring_[kWindow];
+  int at_ = 0, size_ = 0;
+};
 
 // --- encoder ---
 
@@ -150,7 +253,7 @@ double axis_error_deg(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(
 // The step from the predicted frame to the written one (or to it turned half a turn about n:
 // u is an axis), rounded, then moved to the neighbour with the smallest error where rounding
 // in the tangent of the half angle overshoots.
-void frame_step(const Prediction& p, const PrincipalFrame& want, int32_t r[3]) {
+void frame_step(const State& p, const PrincipalFrame& want, int32_t r[3]) {
   Eigen::Matrix3d m;
   m.col(0) = want.u;
   m.col(1) = want.v;
@@ -170,7 +273,7 @@ void frame_step(const Prediction& p, const PrincipalFrame& want, int32_t r[3]) {
   int32_t base[3];
   for (int c = 0; c < 3; ++c) base[c] = int32_t(std::clamp<double>(std::round(step[c + 1] * scale), -kRotMax, kRotMax));
   auto error = [&](const int32_t cand[3]) {
-    Prediction q = p;
+    State q = p;
     q.step_frame(cand);
     PrincipalFrame got;
     frame_of(q.frame, got);
@@ -194,43 +297,61 @@ void frame_step(const Prediction& p, const PrincipalFrame& want, int32_t r[3]) {
   }
 }
 
-void encode_one(const DifferentialPoint& d, uint32_t src, const CodecFrame& f, bool sized, bool first,
-                Prediction& p, SymbolSink& out) {
-  if (!first) out.put(kStep, src - p.src - 1);
-  p.src = src;
-  const Vec3 extent = (f.bbox_max - f.bbox_min).cwiseMax(Vec3::Constant(1e-30));
-  int64_t dq[3];
-  for (int k = 0; k < 3; ++k) {
-    const double t = std::clamp((d.x[k] - f.bbox_min[k]) / extent[k], 0.0, 1.0);
-    const int32_t q = int32_t(std::lround(t * 65535.0));
-    dq[k] = q - p.q[k];
-    p.q[k] = q;
+// The reference for a DP at codes q: the window's DP nearest on the grid.
+int nearest_in_window(const Window& win, const int32_t q[3]) {
+  int best = 0;
+  int64_t best_d = INT64_MAX;
+  for (int k = 0; k < win.size(); ++k) {
+    const State& r = win.back(k);
+    int64_t d = 0;
+    for (int c = 0; c < 3; ++c) d += std::abs(int64_t(q[c]) - r.q[c]);
+    if (d < best_d) best_d = d, best = k;
   }
+  return best;
+}
+
+// Codes one DP against its reference and leaves what the decoder will know of it in `s`.
+void encode_one(const DifferentialPoint& d, const CodecFrame& f, const Grid& grid, bool sized, Mode mode,
+                const Window& win, State& s, SymbolSink& out) {
+  int32_t q[3];
+  for (int k = 0; k < 3; ++k) {
+    const double t = std::clamp((d.x[k] - f.bbox_min[k]) / std::max(grid.ext[k], 1e-30), 0.0, 1.0);
+    q[k] = int32_t(std::lround(t * 65535.0));
+  }
+  const int back = win.size() > 0 && mode != kPrevious ? nearest_in_window(win, q) : 0;
+  if (win.size() > 0 && mode != kPrevious) out.put(kRef, uint32_t(back));
+  const State r = win.size() > 0 ? win.back(back) : State();
+  s = r;
+  int64_t dq[3];
+  for (int k = 0; k < 3; ++k) dq[k] = q[k] - r.q[k], s.q[k] = q[k];
   double g[3];
-  const int axis = p.normal_axis(f.bbox_max - f.bbox_min, g);
+  const int axis = normal_axis(r, grid, g);
   for (int k = 0, t = 0; k < 3; ++k)
     if (k != axis) out.put(Context(kPosT1 + t++), zigzag(dq[k]));
-  out.put(kPosN, zigzag(dq[axis] - Prediction::along_normal(g, axis, dq)));
-  int32_t r[3];
-  frame_step(p, d.frame, r);
-  for (int k = 0; k < 3; ++k) out.put(Context(kRotU + k), zigzag(r[k]));
-  p.step_frame(r);
-  const int32_t curv = curvature_code(d.frame.ku, f.diagonal());
-  const bool negative = curv != 0 ? d.frame.ku < 0 : p.negative;
-  out.put(kCurv, 2 * zigzag(curv - p.curv) + (negative != p.negative));
-  p.curv = curv;
-  p.negative = negative;
+  out.put(kPosN, zigzag(dq[axis] - along_normal(r, grid, g, axis, dq)));
+  int32_t turn[3], predicted[3];
+  frame_step(r, d.frame, turn);
+  predicted_turn(r, grid, dq, predicted);
+  for (int k = 0; k < 3; ++k) out.put(Context(kRotU + k), zigzag(int64_t(turn[k]) - predicted[k]));
+  s.step_frame(turn);
+  const int32_t curv = curvature_code(d.frame.ku, grid.diagonal);
+  const bool negative = curv != 0 ? d.frame.ku < 0 : r.negative;
+  out.put(kCurv, 2 * zigzag(curv - r.curv) + (negative != r.negative));
+  s.curv = curv;
+  s.negative = negative;
   const int32_t rho = encode_rho(shape_ratio(d.frame));
-  out.put(kRho, zigzag(rho - p.rho));
-  p.rho = rho;
+  out.put(kRho, zigzag(rho - r.rho));
+  s.rho = rho;
+  s.ku = curvature_of(curv, negative, grid.diagonal);
+  s.kv = decode_rho(uint8_t(rho)) * s.ku;
   if (!sized) return;
   const int32_t w = d.explicit_size ? encode_extent(d.a, f.delta) : 0;
-  out.put(kWidth, zigzag(w - p.w));
-  p.w = w;
+  out.put(kWidth, zigzag(w - r.w));
+  s.w = w;
   if (w == 0) return;
   const int32_t h = encode_extent(d.b, f.delta);
-  out.put(kHeight, zigzag(h - p.h));
-  p.h = h;
+  out.put(kHeight, zigzag(h - r.h));
+  s.h = h;
 }
 
 void put_varint(std::vector<uint8_t>& out, uint32_t v) {
@@ -304,15 +425,23 @@ uint32_t value_of(uint8_t token, BitReader& bits) {
 
 }  // namespace
 
-std::vector<uint8_t> encode_compressed_chunk(const std::vector<const DifferentialPoint*>& dps,
-                                             const std::vector<uint32_t>& src, const CodecFrame& f, bool sized) {
-  Prediction p;
+namespace {
+
+std::vector<uint8_t> encode_in_mode(const std::vector<const DifferentialPoint*>& dps, const std::vector<uint32_t>& src,
+                                    const CodecFrame& f, bool sized, Mode mode) {
+  const Grid grid(f);
+  Window win;
   SymbolSink sink;
-  for (size_t k = 0; k < dps.size(); ++k) encode_one(*dps[k], src[k], f, sized, k == 0, p, sink);
+  for (size_t k = 0; k < dps.size(); ++k) {
+    if (k > 0) sink.put(kStep, src[k] - src[k - 1] - 1);
+    State s;
+    encode_one(*dps[k], f, grid, sized, mode, win, s, sink);
+    win.push(s);
+  }
   std::vector<std::vector<uint32_t>> counts(kContexts, std::vector<uint32_t>(kTokens, 0));
   for (const RansSymbol& s : sink.symbols) ++counts[s.context][s.symbol];
   std::vector<RansTable> tables(kContexts);
-  std::vector<uint8_t> out{kModel};
+  std::vector<uint8_t> out{kModel, mode};
   for (int c = 0; c < kContexts; ++c) {
     size_t used = kTokens;
     while (used > 0 && counts[c][used - 1] == 0) --used;
@@ -331,12 +460,26 @@ std::vector<uint8_t> encode_compressed_chunk(const std::vector<const Differentia
   return out;
 }
 
+}  // namespace
+
+std::vector<uint8_t> encode_compressed_chunk(const std::vector<const DifferentialPoint*>& dps,
+                                             const std::vector<uint32_t>& src, const CodecFrame& f, bool sized) {
+  std::vector<uint8_t> best;
+  for (uint8_t mode = 0; mode < kModes; ++mode) {
+    std::vector<uint8_t> payload = encode_in_mode(dps, src, f, sized, Mode(mode));
+    if (best.empty() || payload.size() < best.size()) best = std::move(payload);
+  }
+  return best;
+}
+
 void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, uint32_t first_src,
                              uint32_t sample_count, const CodecFrame& f, bool sized, std::vector<uint32_t>& src,
                              std::vector<CompressedRecord>& out, const ChunkFail& fail) {
   if (size < (size_t(count) + 7) / 8) fail(0, "compressed chunk shorter than a bit a DP");
   PayloadReader r(data, size, fail);
   if (r.u8() != kModel) fail(0, "unknown compressed chunk model");
+  const uint8_t mode = r.u8();
+  if (mode >= kModes) fail(1, "unknown compressed chunk mode");
   std::vector<RansTable> tables(kContexts);
   for (int c = 0; c < kContexts; ++c) {
     const size_t at = r.pos();
@@ -362,62 +505,74 @@ void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, u
     return value_of(rans.decode(tables[c]), bits);
   };
 
-  const Vec3 extent = f.bbox_max - f.bbox_min;
-  const double diagonal = f.diagonal();
-  Prediction p;
+  const Grid grid(f);
+  Window win;
   src.resize(count);
   out.resize(count);
+  uint32_t source = first_src;
   for (uint32_t k = 0; k < count; ++k) {
-    if (k == 0) {
-      p.src = first_src;
-    } else {
-      const uint64_t s = uint64_t(p.src) + next(kStep) + 1;
-      if (s >= sample_count) fail(stream_at, "bad source index");
-      p.src = uint32_t(s);
+    if (k > 0) {
+      const uint64_t next_source = uint64_t(source) + next(kStep) + 1;
+      if (next_source >= sample_count) fail(stream_at, "bad source index");
+      source = uint32_t(next_source);
     }
-    src[k] = p.src;
+    src[k] = source;
+    uint32_t back = 0;
+    if (win.size() > 0 && mode != kPrevious) {
+      back = next(kRef);
+      if (back >= uint32_t(win.size())) fail(stream_at, "compressed reference before the chunk's first DP");
+    }
+    const State r = win.size() > 0 ? win.back(int(back)) : State();
+    State s = r;
     CompressedRecord& rec = out[k];
     double g[3];
-    const int axis = p.normal_axis(extent, g);
+    const int axis = normal_axis(r, grid, g);
     int64_t dq[3];
     for (int c = 0, t = 0; c < 3; ++c)
       if (c != axis) dq[c] = unzigzag(next(Context(kPosT1 + t++)));
-    dq[axis] = unzigzag(next(kPosN)) + Prediction::along_normal(g, axis, dq);
+    dq[axis] = 0;
+    dq[axis] = unzigzag(next(kPosN)) + along_normal(r, grid, g, axis, dq);
     for (int c = 0; c < 3; ++c) {
-      const int64_t q = p.q[c] + dq[c];
+      const int64_t q = r.q[c] + dq[c];
       if (q < 0 || q > 65535) fail(stream_at, "compressed position off the 16-bit grid");
-      p.q[c] = int32_t(q);
-      rec.d.x[c] = f.bbox_min[c] + p.q[c] / 65535.0 * extent[c];
+      s.q[c] = int32_t(q);
+      rec.d.x[c] = grid.lo[c] + s.q[c] / 65535.0 * grid.ext[c];
     }
-    int32_t step[3];
+    int32_t predicted[3], turn[3];
+    predicted_turn(r, grid, dq, predicted);
     for (int c = 0; c < 3; ++c) {
-      const int64_t v = unzigzag(next(Context(kRotU + c)));
+      const int64_t v = predicted[c] + unzigzag(next(Context(kRotU + c)));
       if (v < -kRotMax || v > kRotMax) fail(stream_at, "compressed frame step out of range");
-      step[c] = int32_t(v);
+      turn[c] = int32_t(v);
     }
-    p.step_frame(step);
-    frame_of(p.frame, rec.d.frame);
+    s.step_frame(turn);
+    frame_of(s.frame, rec.d.frame);
     const uint32_t cv = next(kCurv);
-    const int64_t curv = p.curv + unzigzag(cv >> 1);
+    const int64_t curv = r.curv + unzigzag(cv >> 1);
     if (curv < 0 || curv > kCurvCodes) fail(stream_at, "compressed curvature code out of range");
     if (curv == 0 && (cv & 1)) fail(stream_at, "compressed curvature: a sign on a flat DP");
-    p.curv = int32_t(curv);
-    p.negative = p.negative != bool(cv & 1);
-    const int64_t rho = p.rho + unzigzag(next(kRho));
+    s.curv = int32_t(curv);
+    s.negative = r.negative != bool(cv & 1);
+    const int64_t rho = r.rho + unzigzag(next(kRho));
     if (rho < 0 || rho > 255) fail(stream_at, "compressed rho code out of range");
-    p.rho = int32_t(rho);
-    rec.d.frame.ku = curvature_of(p.curv, p.negative, diagonal);
-    rec.d.frame.kv = decode_rho(uint8_t(p.rho)) * rec.d.frame.ku;
-    if (!sized) continue;
-    const int64_t w = p.w + unzigzag(next(kWidth));
-    if (w < 0 || w > 255) fail(stream_at, "compressed width code out of range");
-    p.w = int32_t(w);
-    rec.w = uint8_t(w);
-    if (w == 0) continue;
-    const int64_t h = p.h + unzigzag(next(kHeight));
-    if (h < 1 || h > 255) fail(stream_at, "compressed height code out of range");
-    p.h = int32_t(h);
-    rec.h = uint8_t(h);
+    s.rho = int32_t(rho);
+    s.ku = curvature_of(s.curv, s.negative, grid.diagonal);
+    s.kv = decode_rho(uint8_t(s.rho)) * s.ku;
+    rec.d.frame.ku = s.ku;
+    rec.d.frame.kv = s.kv;
+    if (sized) {
+      const int64_t w = r.w + unzigzag(next(kWidth));
+      if (w < 0 || w > 255) fail(stream_at, "compressed width code out of range");
+      s.w = int32_t(w);
+      rec.w = uint8_t(w);
+      if (w != 0) {
+        const int64_t h = r.h + unzigzag(next(kHeight));
+        if (h < 1 || h > 255) fail(stream_at, "compressed height code out of range");
+        s.h = int32_t(h);
+        rec.h = uint8_t(h);
+      }
+    }
+    win.push(s);
   }
   if (!rans.finished() || !bits.finished()) fail(stream_at, "compressed chunk stream disagrees with its DP count");
 }

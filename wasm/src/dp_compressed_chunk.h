@@ -1,7 +1,8 @@
 // The compressed chunk coding of the .dp file (encoding 2, docs/FORMAT.md "Compressed
-// chunk"): a chunk's DPs, in the order of their source indices, each predicted from the DP
-// before it and the residuals entropy coded (rans.h) with one table a field. Positions stay
-// on the packed encoding's 16-bit grid, frames are quaternion steps from the previous frame
+// chunk"): a chunk's DPs, in the order of their source indices, each predicted from a
+// reference (the nearest of the 128 DPs before it, SPEC §1's second-order surface of that
+// DP) and the residuals entropy coded (rans.h) with one table a field. Positions stay on the
+// packed encoding's 16-bit grid, frames are quaternion steps from the reference's frame
 // within 0.6°, |ku| on a log scale within 0.1%, rho and sizes as the packed codes.
 #pragma once
 #include <cstdint>

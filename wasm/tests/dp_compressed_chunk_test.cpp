@@ -105,6 +105,19 @@ TEST(DpFileCompressed, MeshRoundTripsWithinTheBounds) {
               b.dps.size(), double(compressed) / b.dps.size(), double(packed) / b.dps.size(), w.position, w.u, w.n, w.ku);
 }
 
+// The position along the normal and the frame are predicted from the reference's osculating
+// paraboloid: on a torus (both curvature signs, ku ≠ kv) the DPs cost well under the same DPs
+// with their curvatures' signs turned, which bend every prediction the wrong way (each DP
+// codes the same curvature magnitudes and sign changes, so only the predictions differ).
+TEST(DpFileCompressed, PredictionsFollowTheReferencesSecondOrderSurface) {
+  const BuildResult& b = torus_build();
+  BuildResult turned = b;
+  for (DifferentialPoint& d : turned.dps) d.frame.ku = -d.frame.ku, d.frame.kv = -d.frame.kv;
+  const size_t right = write_dp_file(b, DpEncoding::Compressed).size(), wrong = write_dp_file(turned, DpEncoding::Compressed).size();
+  std::printf("[compressed] torus: %zu bytes, %zu with the curvatures' signs turned\n", right, wrong);
+  EXPECT_LT(right, wrong * 9 / 10);
+}
+
 TEST(DpFileCompressed, FittedPatchesRoundTripWithinTheBounds) {
   BuildOptions options;
   options.fit = true;

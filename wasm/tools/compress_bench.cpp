@@ -1,6 +1,8 @@
 // Bytes and decode errors of the compressed encoding against the packed one, per model:
-//   compress_bench [--no-fit] [--levels N] <model>...
-// Builds each model as `diffpoints build <model> --fit` does (simplified), writes it packed
+//   compress_bench [--no-fit] [--levels N] <model or raw .dp>...
+// Builds each model as `diffpoints build <model> --fit` does (simplified), or takes the DPs of
+// a raw .dp file (`build --raw`: the built values as f32, to try the coding again without
+// building), writes it packed
 // and compressed, decodes both and prints one JSON line a model: DPs, bytes and B/DP of
 // each encoding, and the compressed decode's worst errors against the built DPs (position in
 // 16-bit steps of the box, u as an axis and n in degrees, ku relative), with the packed
@@ -70,6 +72,22 @@ std::vector<dp::DifferentialPoint> decode(const std::vector<uint8_t>& file, doub
   return dps;
 }
 
+// A raw file's DPs as the build that wrote them (one level): what write_dp_file needs.
+dp::BuildResult build_of_raw_file(const std::string& bytes, const std::string& name) {
+  dp::DpFile f = dp::read_dp_file(bytes, name);
+  if (f.header.encoding != dp::DpEncoding::Raw) throw dp::InputError(name + ": not a raw .dp file (build --raw)");
+  dp::BuildResult b;
+  b.kind = f.header.source;
+  b.samples = f.header.sample_count;
+  b.grid = f.header.grid;
+  b.eps = f.header.eps;
+  b.delta = f.header.delta;
+  b.bbox_min = f.header.bbox_min.cast<double>();
+  b.bbox_max = f.header.bbox_max.cast<double>();
+  b.dps = std::move(f.dps);
+  return b;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +101,7 @@ int main(int argc, char** argv) {
     else models.push_back(a);
   }
   if (models.empty()) {
-    std::fprintf(stderr, "usage: compress_bench [--no-fit] [--levels N] <model>...\n");
+    std::fprintf(stderr, "usage: compress_bench [--no-fit] [--levels N] <model or raw .dp>...\n");
     return 2;
   }
   for (const std::string& model : models) {
@@ -91,7 +109,9 @@ int main(int argc, char** argv) {
     std::stringstream buffer;
     buffer << in.rdbuf();
     try {
-      dp::BuildResult b = dp::build_differential_points(buffer.str(), model, options);
+      const bool raw = model.size() > 3 && model.compare(model.size() - 3, 3, ".dp") == 0;
+      dp::BuildResult b = raw ? build_of_raw_file(buffer.str(), model)
+                              : dp::build_differential_points(buffer.str(), model, options);
       const std::vector<dp::DifferentialPoint>& built = b.levels.empty() ? b.dps : b.levels.front().dps;
       nlohmann::json j{{"model", model}, {"dps", built.size()}};
       for (const dp::DpEncoding enc : {dp::DpEncoding::Packed, dp::DpEncoding::Compressed}) {
