@@ -11,6 +11,7 @@ const MODEL = 1;
 // predicted from the previous one (no reference symbols)
 const [PREVIOUS, MODES] = [1, 2];
 const TOKENS = 72;
+const UNUSED = 127; // the symbol of every slot of a table the chunk leaves out
 const CONTEXTS = 12;
 const [STEP, REF, POS, POS_N, ROT, CURV, RHO, WIDTH, HEIGHT] = [0, 1, 2, 4, 5, 8, 9, 10, 11];
 const WINDOW = 128; // a power of two: the ring of reference states
@@ -22,9 +23,9 @@ const ROT_MAX = 1 << 23;
 const CURV_CODES = 16384;
 const LOG_RANGE = 16;
 
-// Per context: the symbol of every slot, and each symbol's frequency and cumulative start.
-const slotSymbol = new Uint8Array(CONTEXTS * TOTAL);
-const freqOf = new Uint16Array(CONTEXTS * TOKENS), startOf = new Uint16Array(CONTEXTS * TOKENS);
+// Per context and slot, one lookup: the slot's symbol s (bits 25…31), its frequency f (bits
+// 12…24, up to 4096) and the slot's offset in s's range (bits 0…11).
+const slotEntry = new Uint32Array(CONTEXTS * TOTAL);
 // |ku| · diagonal of every magnitude code, computed once
 let curvatureTable = null;
 
@@ -81,7 +82,6 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
   if (u8() !== MODEL) fail(0, 'unknown compressed chunk model');
   const mode = u8();
   if (mode >= MODES) fail(1, 'unknown compressed chunk mode');
-  const used = new Uint8Array(CONTEXTS);
   for (let c = 0; c < CONTEXTS; c++) {
     const at = p - start;
     const n = u8();
@@ -90,13 +90,12 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     for (let s = 0; s < n; s++) {
       const f = varint();
       if (f > TOTAL) fail(at, 'compressed chunk table does not sum to 4096');
-      if (sum + f <= TOTAL) slotSymbol.fill(s, c * TOTAL + sum, c * TOTAL + sum + f);
-      freqOf[c * TOKENS + s] = f;
-      startOf[c * TOKENS + s] = sum;
+      for (let slot = 0; slot < f && sum + slot < TOTAL; slot++) slotEntry[c * TOTAL + sum + slot] = ((s << 25) | (f << 12) | slot) >>> 0;
       sum += f;
     }
     if (n > 0 && sum !== TOTAL) fail(at, 'compressed chunk table does not sum to 4096');
-    used[c] = n;
+    // a table left out decodes to a symbol past the tokens, which value() refuses
+    if (n === 0) slotEntry.fill(((UNUSED << 25) | (TOTAL << 12)) >>> 0, c * TOTAL, (c + 1) * TOTAL);
   }
   const streamAt = p - start;
   const streamBytes = varint();
@@ -123,21 +122,26 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     bitcnt -= n;
     return buf & ((1 << n) - 1);
   };
+  // Reads past the stream's end read zeros and leave rp beyond rEnd (checked at the end).
   const value = (c) => {
-    if (used[c] === 0) fail(streamAt, 'compressed chunk codes a field its tables leave out');
     let x = st[0];
-    const slot = x & (TOTAL - 1);
-    const t = slotSymbol[c * TOTAL + slot];
-    x = freqOf[c * TOKENS + t] * (x >>> SCALE_BITS) + slot - startOf[c * TOKENS + t];
-    while (x < LOW) x = (x << 8) | next();
+    const e = slotEntry[c * TOTAL + (x & (TOTAL - 1))], t = e >>> 25;
+    x = ((e >>> 12) & 0x1fff) * (x >>> SCALE_BITS) + (e & 0xfff);
+    while (x < LOW) {
+      x = (x << 8) | (rp < rEnd ? bytes[rp] : 0);
+      rp++;
+    }
     st[0] = x;
-    if (t < 16) return t;
+    return t < 16 ? t : wide(t);
+  };
+  const wide = (t) => { // a token with low bits, or a table the chunk left out
+    if (t >= TOKENS) fail(streamAt, 'compressed chunk codes a field its tables leave out');
     const b = 4 + ((t - 16) >> 1), m = 2 | ((t - 16) & 1);
     if (b - 1 <= 23) return m * (1 << (b - 1)) + bits(b - 1);
     const low = bits(16);
     return (m * 2 ** (b - 17) + bits(b - 17)) * 65536 + low;
   };
-  const unzig = (z) => (z % 2 === 1 ? -(z + 1) / 2 : z / 2);
+  const unzig = (z) => (z >>> 1) ^ -(z & 1); // an int32 for every z < 2^32
 
   if (curvatureTable === null) {
     curvatureTable = new Float64Array(CURV_CODES + 1);
@@ -147,13 +151,14 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
   const e0 = h.bboxMax[0] - lo0, e1 = h.bboxMax[1] - lo1, e2 = h.bboxMax[2] - lo2;
   const diagonal = Math.sqrt(e0 * e0 + e1 * e1 + e2 * e2); // the C++ order (not Math.hypot)
   const TURN = 2 * ROT_STEP;
+  const oSrc = o.src, oPos = o.position, oU = o.u, oV = o.v, oN = o.n, oKu = o.ku, oKv = o.kv, sized = h.sizedRecords;
   let src = firstSrc, at = 0, filled = 0;
   for (let k = 0; k < count; k++) {
     if (k > 0) {
       src += value(STEP) + 1;
       if (src >= h.sampleCount) fail(streamAt, 'bad source index');
     }
-    o.src[k] = src;
+    oSrc[k] = src;
     // the reference: the chunk-start state, or one of the last WINDOW DPs
     let q0 = 32768, q1 = 32768, q2 = 32768, fw = 1, fx = 0, fy = 0, fz = 0, rku = 0, rkv = 0;
     let curv = 0, negative = 0, rho = 255, pw = 0, ph = 128;
@@ -197,9 +202,9 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
       fail(streamAt, 'compressed position off the 16-bit grid');
     }
     const i3 = 3 * k;
-    o.position[i3] = lo0 + (q0 / 65535) * e0;
-    o.position[i3 + 1] = lo1 + (q1 / 65535) * e1;
-    o.position[i3 + 2] = lo2 + (q2 / 65535) * e2;
+    oPos[i3] = lo0 + (q0 / 65535) * e0;
+    oPos[i3 + 1] = lo1 + (q1 / 65535) * e1;
+    oPos[i3 + 2] = lo2 + (q2 / 65535) * e2;
     // the turn the reference's curvatures predict for the step (predicted_turn), then the
     // coded step from it
     const t0 = (d0 * e0) / 65535, t1 = (d1 * e1) / 65535, t2 = (d2 * e2) / 65535;
@@ -218,13 +223,13 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     const nz = fw * dz + fx * dy - fy * dx + fz * 1;
     const inv = 1 / Math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz);
     fw = nw * inv; fx = nx * inv; fy = ny * inv; fz = nz * inv;
-    o.u[i3] = 1 - 2 * (fy * fy + fz * fz); o.u[i3 + 1] = 2 * (fx * fy + fw * fz); o.u[i3 + 2] = 2 * (fx * fz - fw * fy);
-    o.v[i3] = 2 * (fx * fy - fw * fz); o.v[i3 + 1] = 1 - 2 * (fx * fx + fz * fz); o.v[i3 + 2] = 2 * (fy * fz + fw * fx);
-    o.n[i3] = 2 * (fx * fz + fw * fy); o.n[i3 + 1] = 2 * (fy * fz - fw * fx); o.n[i3 + 2] = 1 - 2 * (fx * fx + fy * fy);
+    oU[i3] = 1 - 2 * (fy * fy + fz * fz); oU[i3 + 1] = 2 * (fx * fy + fw * fz); oU[i3 + 2] = 2 * (fx * fz - fw * fy);
+    oV[i3] = 2 * (fx * fy - fw * fz); oV[i3 + 1] = 1 - 2 * (fx * fx + fz * fz); oV[i3 + 2] = 2 * (fy * fz + fw * fx);
+    oN[i3] = 2 * (fx * fz + fw * fy); oN[i3 + 1] = 2 * (fy * fz - fw * fx); oN[i3 + 2] = 1 - 2 * (fx * fx + fy * fy);
     const cv = value(CURV);
-    const m = curv + unzig(Math.floor(cv / 2));
+    const m = curv + unzig(cv >>> 1);
     if (m < 0 || m > CURV_CODES) fail(streamAt, 'compressed curvature code out of range');
-    if (m === 0 && cv % 2 === 1) fail(streamAt, 'compressed curvature: a sign on a flat DP');
+    if (m === 0 && (cv & 1) === 1) fail(streamAt, 'compressed curvature: a sign on a flat DP');
     curv = m;
     negative ^= cv & 1;
     const r = rho + unzig(value(RHO));
@@ -232,9 +237,9 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     rho = r;
     const mag = m === 0 ? 0 : curvatureTable[m] / diagonal;
     const ku = m === 0 ? 0 : negative ? -mag : mag, kv = ((rho / 255) * 2 - 1) * ku; // +0 when flat, as C++
-    o.ku[k] = ku;
-    o.kv[k] = kv;
-    if (h.sizedRecords) {
+    oKu[k] = ku;
+    oKv[k] = kv;
+    if (sized) {
       const wc = pw + unzig(value(WIDTH));
       if (wc < 0 || wc > 255) fail(streamAt, 'compressed width code out of range');
       pw = wc;
