@@ -7,9 +7,9 @@
 // computed with the C++ decoder's operations in its order, so both decoders agree to the bit.
 
 const MODEL = 1;
-// the payload's second byte (dp_compressed_chunk.cpp Mode): references, or each DP
-// predicted from the previous one (no reference symbols)
-const [PREVIOUS, MODES] = [1, 2];
+// the payload's second byte (dp_compressed_chunk.cpp Mode): bit 0, each DP predicted from
+// the previous one (no reference symbols); bit 1, to first order (no curvature predictions)
+const [PREVIOUS, FIRST_ORDER, MODES] = [1, 2, 4];
 const TOKENS = 72;
 const UNUSED = 127; // the symbol of every slot of a table the chunk leaves out
 const CONTEXTS = 12;
@@ -150,7 +150,7 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
   const lo0 = h.bboxMin[0], lo1 = h.bboxMin[1], lo2 = h.bboxMin[2];
   const e0 = h.bboxMax[0] - lo0, e1 = h.bboxMax[1] - lo1, e2 = h.bboxMax[2] - lo2;
   const diagonal = Math.sqrt(e0 * e0 + e1 * e1 + e2 * e2); // the C++ order (not Math.hypot)
-  const TURN = 2 * ROT_STEP;
+  const TURN = 2 * ROT_STEP, second = (mode & FIRST_ORDER) === 0;
   const oSrc = o.src, oPos = o.position, oU = o.u, oV = o.v, oN = o.n, oKu = o.ku, oKv = o.kv, sized = h.sizedRecords;
   let src = firstSrc, at = 0, filled = 0;
   for (let k = 0; k < count; k++) {
@@ -163,7 +163,7 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     let q0 = 32768, q1 = 32768, q2 = 32768, fw = 1, fx = 0, fy = 0, fz = 0, rku = 0, rkv = 0;
     let curv = 0, negative = 0, rho = 255, pw = 0, ph = 128;
     if (filled > 0) {
-      const back = mode === PREVIOUS ? 0 : value(REF);
+      const back = mode & PREVIOUS ? 0 : value(REF);
       if (back >= filled) fail(streamAt, 'compressed reference before the chunk\'s first DP');
       const r = (at - 1 - back + 2 * WINDOW) & (WINDOW - 1);
       q0 = ringQ[3 * r]; q1 = ringQ[3 * r + 1]; q2 = ringQ[3 * r + 2];
@@ -190,9 +190,12 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
       if (axis !== 1) sum += g1 * d1;
       if (axis !== 2) sum += g2 * d2;
       if (axis === 0) s0 = -sum / ga; else if (axis === 1) s1 = -sum / ga; else s2 = -sum / ga;
-      const t0 = (s0 * e0) / 65535, t1 = (s1 * e1) / 65535, t2 = (s2 * e2) / 65535;
-      const a = 0 + t0 * u0 + t1 * u1 + t2 * u2, b = 0 + t0 * v0 + t1 * v1 + t2 * v2;
-      const height = 0.5 * (rku * a * a + rkv * b * b);
+      let height = 0;
+      if (second) {
+        const t0 = (s0 * e0) / 65535, t1 = (s1 * e1) / 65535, t2 = (s2 * e2) / 65535;
+        const a = 0 + t0 * u0 + t1 * u1 + t2 * u2, b = 0 + t0 * v0 + t1 * v1 + t2 * v2;
+        height = 0.5 * (rku * a * a + rkv * b * b);
+      }
       along = roundClamped((65535 * height - sum) / ga, 65535);
     }
     const dn = unzig(value(POS_N)) + along;
@@ -207,10 +210,15 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     oPos[i3 + 2] = lo2 + (q2 / 65535) * e2;
     // the turn the reference's curvatures predict for the step (predicted_turn), then the
     // coded step from it
-    const t0 = (d0 * e0) / 65535, t1 = (d1 * e1) / 65535, t2 = (d2 * e2) / 65535;
-    const a = 0 + t0 * u0 + t1 * u1 + t2 * u2, b = 0 + t0 * v0 + t1 * v1 + t2 * v2;
-    const ri = roundClamped((rkv * b) / TURN, ROT_MAX) + unzig(value(ROT));
-    const rj = roundClamped(-(rku * a) / TURN, ROT_MAX) + unzig(value(ROT + 1));
+    let pi = 0, pj = 0;
+    if (second) {
+      const t0 = (d0 * e0) / 65535, t1 = (d1 * e1) / 65535, t2 = (d2 * e2) / 65535;
+      const a = 0 + t0 * u0 + t1 * u1 + t2 * u2, b = 0 + t0 * v0 + t1 * v1 + t2 * v2;
+      pi = roundClamped((rkv * b) / TURN, ROT_MAX);
+      pj = roundClamped(-(rku * a) / TURN, ROT_MAX);
+    }
+    const ri = pi + unzig(value(ROT));
+    const rj = pj + unzig(value(ROT + 1));
     const rk = unzig(value(ROT + 2));
     if (Math.abs(ri) > ROT_MAX || Math.abs(rj) > ROT_MAX || Math.abs(rk) > ROT_MAX) {
       fail(streamAt, 'compressed frame step out of range');

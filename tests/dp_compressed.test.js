@@ -21,11 +21,24 @@ const angle = (a, i, b, j, axis) => {
   return Math.acos(Math.min(1, axis ? Math.abs(dot) : dot)) * DEG;
 };
 
-// A fitted parametric build (sized records) and a mesh, both several chunks or materials.
+// A fitted parametric build (sized records) and meshes, several chunks or materials; between
+// them the writer picks each of the four prediction modes (asserted below).
 const cases = [
   ['teapot.bpt', { grid: 20, fit: true }],
   ['spot.obj', { fit: true }],
+  ['fandisk.obj', {}],
+  ['suzanne.obj', {}],
 ];
+const modesSeen = new Set();
+
+// The mode byte of every chunk (the payload's second byte, docs/FORMAT.md "Compressed chunk").
+function chunkModes(file) {
+  const view = new DataView(file.buffer, file.byteOffset), modes = [];
+  for (let c = 0, at = view.getUint32(60, true); c < view.getUint32(16, true); c++, at += 20 + view.getUint32(at, true)) {
+    modes.push(file[at + 21]);
+  }
+  return modes;
+}
 
 for (const [model, options] of cases) {
   test(`${model}: compressed decodes within the bounds of the raw build, as the C++ decoder does`, async () => {
@@ -35,25 +48,28 @@ for (const [model, options] of cases) {
     assert.equal(compressed.report.encoding, 'compressed');
     assert.equal(packed.report.encoding, 'packed');
     assert.ok(compressed.report.bytes < 0.8 * packed.report.bytes, `${compressed.report.bytes} vs ${packed.report.bytes} bytes`);
+    for (const m of chunkModes(compressed.file)) modesSeen.add(m);
     const { header, dps } = decodeDP(compressed.file);
     assert.equal(header.encodingName, 'compressed');
     const exact = decodeDP(raw.file).dps;
     assert.equal(dps.count, exact.count);
     const at = new Map(Array.from(exact.src, (s, i) => [s, i]));
     const step = [0, 1, 2].map((c) => (header.bboxMax[c] - header.bboxMin[c]) / 65535);
+    // both files hold f32 positions: up to an f32 step of the box's largest coordinate apart
+    const f32 = [0, 1, 2].map((c) => Math.max(Math.abs(header.bboxMin[c]), Math.abs(header.bboxMax[c])) * 2 ** -23);
     let worst = { position: 0, u: 0, n: 0, ku: 0 };
     for (let i = 0; i < dps.count; i++) {
       const j = at.get(dps.src[i]);
       assert.ok(j !== undefined, `DP ${i}: source ${dps.src[i]} is not in the raw file`);
       for (let c = 0; c < 3; c++) {
-        if (step[c] > 0) worst.position = Math.max(worst.position, Math.abs(dps.position[3 * i + c] - exact.position[3 * j + c]) / step[c]);
+        if (step[c] > 0) worst.position = Math.max(worst.position, (Math.abs(dps.position[3 * i + c] - exact.position[3 * j + c]) - f32[c]) / step[c]);
       }
       worst.u = Math.max(worst.u, angle(dps.u, i, exact.u, j, true));
       worst.n = Math.max(worst.n, angle(dps.n, i, exact.n, j, false));
       if (exact.ku[j] !== 0) worst.ku = Math.max(worst.ku, Math.abs(dps.ku[i] - exact.ku[j]) / Math.abs(exact.ku[j]));
     }
     // f32 outputs: a little slack on top of the coding's bounds
-    assert.ok(worst.position <= 0.5 + 1e-3, `position ${worst.position} steps`);
+    assert.ok(worst.position <= 0.5 + 1e-6, `position ${worst.position} steps`);
     assert.ok(worst.u <= 0.6 + 0.01 && worst.n <= 0.6 + 0.01, `u ${worst.u}°, n ${worst.n}°`);
     assert.ok(worst.ku <= 1e-3 + 1e-6, `ku ${worst.ku}`);
 
@@ -70,6 +86,10 @@ for (const [model, options] of cases) {
     });
   });
 }
+
+test('the cases above exercise all four prediction modes in both decoders', () => {
+  assert.deepEqual([...modesSeen].sort(), [0, 1, 2, 3]);
+});
 
 test('a compressed file cut short streams every whole chunk, with the values of the whole file', async () => {
   const { file } = await build('teapot.bpt', { grid: 20, simplify: false, compress: true });

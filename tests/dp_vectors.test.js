@@ -35,7 +35,7 @@ test('the vectors cover the three encodings, both source kinds and fitted parame
   for (const f of fitted) assert.ok(expected(f).points.some((p) => p.sized), `${f}: a fitted DP with a stored size`);
 });
 
-test('the compressed vectors cover both prediction modes (docs/FORMAT.md "Compressed chunk")', () => {
+test('the compressed vectors cover references and the previous-DP fallback (FORMAT.md modes 0, 3)', () => {
   const modes = new Set();
   for (const f of vectors.filter((name) => expected(name).header.encoding === 'compressed')) {
     const bytes = readFileSync(path.join(dir, f)), view = new DataView(bytes.buffer, bytes.byteOffset);
@@ -45,7 +45,7 @@ test('the compressed vectors cover both prediction modes (docs/FORMAT.md "Compre
       modes.add(bytes[at + 21]);
     }
   }
-  assert.deepEqual([...modes].sort(), [0, 1]);
+  assert.deepEqual([...modes].sort(), [0, 3]);
 });
 
 for (const file of vectors) {

@@ -18,10 +18,14 @@ enum Context : uint8_t {
 };
 
 constexpr uint8_t kModel = 1;       // the payload's first byte: this coding
-// The payload's second byte, what a DP is predicted from (the writer tries both and keeps the
-// smaller payload): its reference, or the previous DP, with no reference symbols (where
-// source order says more than nearness, as on coarse meshes whose vertices come in rings).
-enum Mode : uint8_t { kReference, kPrevious, kModes };
+// The payload's second byte, how the chunk's DPs are predicted (the writer tries all four
+// and keeps the smallest payload): bit 0, each from the previous DP, with no reference
+// symbols (where source order says more than nearness, as on coarse meshes whose vertices
+// come in rings); bit 1, to first order only, the reference's tangent plane and frame
+// without its curvatures (where DPs lie far apart for their curvature and the paraboloid
+// overshoots).
+using Mode = uint8_t;
+constexpr Mode kPrevious = 1, kFirstOrder = 2, kModes = 4;
 constexpr int kTokens = 72;         // value tokens: 0…15 literal, then 2 a power of two (below)
 constexpr int kCurvCodes = 16384;   // |ku|·diagonal: code m in 1…16384 over e^±16
 constexpr double kLogRange = 16.0;
@@ -166,28 +170,31 @@ int normal_axis(const State& r, const Grid& grid, double g[3]) {
   return axis;
 }
 
-int64_t along_normal(const State& r, const Grid& grid, const double g[3], int axis, const int64_t dq[3]) {
+int64_t along_normal(const State& r, const Grid& grid, const double g[3], int axis, const int64_t dq[3], Mode mode) {
   if (g[axis] == 0) return 0;
   double sum = 0, step[3];
   for (int c = 0; c < 3; ++c)
     if (c != axis) sum += g[c] * double(dq[c]), step[c] = double(dq[c]);
   step[axis] = -sum / g[axis];
-  double a, b;
-  tangent_coordinates(r, grid, step, a, b);
-  const double height = 0.5 * (r.ku * a * a + r.kv * b * b);
+  double a, b, height = 0.0;
+  if (!(mode & kFirstOrder)) {
+    tangent_coordinates(r, grid, step, a, b);
+    height = 0.5 * (r.ku * a * a + r.kv * b * b);
+  }
   return round_clamped((65535.0 * height - sum) / g[axis], 65535.0);
 }
 
 // The frame step the reference's curvatures predict for a step dq: the normal turns by
 // −(ku a, kv b) in the reference's frame (the paraboloid's normal), a rotation about
 // (kv b, −ku a, 0) whose quaternion is about (1, ω/2); u is not predicted to twist.
-void predicted_turn(const State& r, const Grid& grid, const int64_t dq[3], int32_t p[3]) {
+void predicted_turn(const State& r, const Grid& grid, const int64_t dq[3], Mode mode, int32_t p[3]) {
+  p[0] = p[1] = p[2] = 0;
+  if (mode & kFirstOrder) return;
   const double step[3] = {double(dq[0]), double(dq[1]), double(dq[2])};
   double a, b;
   tangent_coordinates(r, grid, step, a, b);
   p[0] = int32_t(round_clamped(r.kv * b / (2 * kRotStep), kRotMax));
   p[1] = int32_t(round_clamped(-(r.ku * a) / (2 * kRotStep), kRotMax));
-  p[2] = 0;
 }
 
 double curvature_of(int32_t m, bool negative, double diagonal) {
@@ -318,8 +325,8 @@ void encode_one(const DifferentialPoint& d, const CodecFrame& f, const Grid& gri
     const double t = std::clamp((d.x[k] - f.bbox_min[k]) / std::max(grid.ext[k], 1e-30), 0.0, 1.0);
     q[k] = int32_t(std::lround(t * 65535.0));
   }
-  const int back = win.size() > 0 && mode != kPrevious ? nearest_in_window(win, q) : 0;
-  if (win.size() > 0 && mode != kPrevious) out.put(kRef, uint32_t(back));
+  const int back = win.size() > 0 && !(mode & kPrevious) ? nearest_in_window(win, q) : 0;
+  if (win.size() > 0 && !(mode & kPrevious)) out.put(kRef, uint32_t(back));
   const State r = win.size() > 0 ? win.back(back) : State();
   s = r;
   int64_t dq[3];
@@ -328,10 +335,10 @@ void encode_one(const DifferentialPoint& d, const CodecFrame& f, const Grid& gri
   const int axis = normal_axis(r, grid, g);
   for (int k = 0, t = 0; k < 3; ++k)
     if (k != axis) out.put(Context(kPosT1 + t++), zigzag(dq[k]));
-  out.put(kPosN, zigzag(dq[axis] - along_normal(r, grid, g, axis, dq)));
+  out.put(kPosN, zigzag(dq[axis] - along_normal(r, grid, g, axis, dq, mode)));
   int32_t turn[3], predicted[3];
   frame_step(r, d.frame, turn);
-  predicted_turn(r, grid, dq, predicted);
+  predicted_turn(r, grid, dq, mode, predicted);
   for (int k = 0; k < 3; ++k) out.put(Context(kRotU + k), zigzag(int64_t(turn[k]) - predicted[k]));
   s.step_frame(turn);
   const int32_t curv = curvature_code(d.frame.ku, grid.diagonal);
@@ -466,7 +473,7 @@ std::vector<uint8_t> encode_compressed_chunk(const std::vector<const Differentia
                                              const std::vector<uint32_t>& src, const CodecFrame& f, bool sized) {
   std::vector<uint8_t> best;
   for (uint8_t mode = 0; mode < kModes; ++mode) {
-    std::vector<uint8_t> payload = encode_in_mode(dps, src, f, sized, Mode(mode));
+    std::vector<uint8_t> payload = encode_in_mode(dps, src, f, sized, mode);
     if (best.empty() || payload.size() < best.size()) best = std::move(payload);
   }
   return best;
@@ -518,7 +525,7 @@ void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, u
     }
     src[k] = source;
     uint32_t back = 0;
-    if (win.size() > 0 && mode != kPrevious) {
+    if (win.size() > 0 && !(mode & kPrevious)) {
       back = next(kRef);
       if (back >= uint32_t(win.size())) fail(stream_at, "compressed reference before the chunk's first DP");
     }
@@ -531,7 +538,7 @@ void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, u
     for (int c = 0, t = 0; c < 3; ++c)
       if (c != axis) dq[c] = unzigzag(next(Context(kPosT1 + t++)));
     dq[axis] = 0;
-    dq[axis] = unzigzag(next(kPosN)) + along_normal(r, grid, g, axis, dq);
+    dq[axis] = unzigzag(next(kPosN)) + along_normal(r, grid, g, axis, dq, mode);
     for (int c = 0; c < 3; ++c) {
       const int64_t q = r.q[c] + dq[c];
       if (q < 0 || q > 65535) fail(stream_at, "compressed position off the 16-bit grid");
@@ -539,7 +546,7 @@ void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, u
       rec.d.x[c] = grid.lo[c] + s.q[c] / 65535.0 * grid.ext[c];
     }
     int32_t predicted[3], turn[3];
-    predicted_turn(r, grid, dq, predicted);
+    predicted_turn(r, grid, dq, mode, predicted);
     for (int c = 0; c < 3; ++c) {
       const int64_t v = predicted[c] + unzigzag(next(Context(kRotU + c)));
       if (v < -kRotMax || v > kRotMax) fail(stream_at, "compressed frame step out of range");
