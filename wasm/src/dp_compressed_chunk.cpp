@@ -398,17 +398,20 @@ class PayloadReader {
 };
 
 // LSB-first bits; past the end it reads zeros and remembers it (checked once, at the end).
+// Whole bytes go into a 64-bit buffer, so a read is a shift and a mask.
 class BitReader {
  public:
   BitReader(const uint8_t* data, size_t size) : data_(data), size_(size) {}
-  uint32_t get(int n) {
-    uint32_t v = 0;
-    for (int k = 0; k < n; ++k) {
-      const size_t byte = bit_ >> 3;
-      const uint32_t b = byte < size_ ? (data_[byte] >> (bit_ & 7)) & 1u : 0u;
-      v |= b << k;
-      ++bit_;
+  uint32_t get(int n) {  // n ≤ 32
+    while (count_ < n) {
+      buffer_ |= uint64_t(byte_ < size_ ? data_[byte_] : 0) << count_;
+      ++byte_;
+      count_ += 8;
     }
+    const uint32_t v = uint32_t(buffer_ & ((uint64_t(1) << n) - 1));
+    buffer_ >>= n;
+    count_ -= n;
+    bit_ += size_t(n);
     return v;
   }
   // Every bit read lies in the stream and every bit after them is 0 (padding).
@@ -421,7 +424,9 @@ class BitReader {
 
  private:
   const uint8_t* data_;
-  size_t size_, bit_ = 0;
+  size_t size_, byte_ = 0, bit_ = 0;
+  uint64_t buffer_ = 0;
+  int count_ = 0;
 };
 
 uint32_t value_of(uint8_t token, BitReader& bits) {

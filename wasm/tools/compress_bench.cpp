@@ -6,7 +6,7 @@
 // and compressed, decodes both and prints one JSON line a model: DPs, bytes and B/DP of
 // each encoding, and the compressed decode's worst errors against the built DPs (position in
 // 16-bit steps of the box, u as an axis and n in degrees, ku relative), with the packed
-// decode's beside them, and the native decode time of each file.
+// decode's beside them, and the native decode time of each file (best of five).
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -56,19 +56,24 @@ nlohmann::json errors_json(const Errors& e) {
   return {{"position_steps", e.position}, {"u_deg", e.u}, {"n_deg", e.n}, {"ku_rel", e.ku}};
 }
 
-// Every DP of a file, flat or hierarchy (level 0's nodes), and the decode time.
+// Every DP of a file, flat or hierarchy (level 0's nodes), and the best of five decode times
+// (a loaded machine shows in the others).
 std::vector<dp::DifferentialPoint> decode(const std::vector<uint8_t>& file, double& ms) {
   const std::string_view bytes(reinterpret_cast<const char*>(file.data()), file.size());
-  const auto t0 = std::chrono::steady_clock::now();
   std::vector<dp::DifferentialPoint> dps;
-  if (dp::dp_file_version(bytes) == 2) {
-    const dp::DpHierarchyFile f = dp::read_dp_hierarchy_file(bytes, "bench.dp");
-    for (size_t i = 0; i < f.nodes.size(); ++i)
-      if (f.nodes[i].level == 0) dps.insert(dps.end(), f.node_dps[i].begin(), f.node_dps[i].end());
-  } else {
-    dps = dp::read_dp_file(bytes, "bench.dp").dps;
+  ms = INFINITY;
+  for (int round = 0; round < 5; ++round) {
+    const auto t0 = std::chrono::steady_clock::now();
+    dps.clear();
+    if (dp::dp_file_version(bytes) == 2) {
+      const dp::DpHierarchyFile f = dp::read_dp_hierarchy_file(bytes, "bench.dp");
+      for (size_t i = 0; i < f.nodes.size(); ++i)
+        if (f.nodes[i].level == 0) dps.insert(dps.end(), f.node_dps[i].begin(), f.node_dps[i].end());
+    } else {
+      dps = dp::read_dp_file(bytes, "bench.dp").dps;
+    }
+    ms = std::min(ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
-  ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return dps;
 }
 
@@ -122,6 +127,7 @@ int main(int argc, char** argv) {
         j[name] = {{"bytes", file.size()},
                    {"bytes_per_dp", double(file.size()) / double(built.size())},
                    {"decode_ms", ms},
+                   {"decode_mdps_per_s", double(built.size()) / ms / 1e3},
                    {"errors", errors_json(errors(built, decoded, b))}};
       }
       std::cout << j.dump() << std::endl;
