@@ -2,8 +2,8 @@
 # Regenerates public/scenes/teapot.dp, the scene the app streams when it opens, from the
 # teapot shipped in public/models. Unsimplified by default (156,800 DPs, about 2 MB);
 # pass --simplify for the simplified set. Other arguments go to `diffpoints build`
-# (e.g. --eps 0.01, --grid 40, --fit). The shipped scene is `--simplify --fit` (19,891 DPs,
-# 314 KB).
+# (e.g. --eps 0.01, --grid 40, --fit, --compress). The shipped scene is
+# `--simplify --fit --compress` (19,891 DPs, 128 KB).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 args=()

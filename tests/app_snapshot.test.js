@@ -48,7 +48,7 @@ test('a 4× snapshot: four times the view, with the scene, view and build as tex
   assert.equal(view.state.up, state.up);
   assert.ok(view.state.camera.position.every((x, i) => Math.abs(x - state.camera.position[i]) < 1e-5));
   const build = JSON.parse(s.text['diffpoints:build']);
-  assert.ok(Math.abs(build.eps - 0.02) < 1e-6 && build.grid > 1 && build.encoding === 'packed', s.text['diffpoints:build']);
+  assert.ok(Math.abs(build.eps - 0.02) < 1e-6 && build.grid > 1 && build.encoding === 'compressed', s.text['diffpoints:build']);
   assert.deepEqual(JSON.parse(s.text['diffpoints:image']), { width: 4 * w, height: 4 * h, scale: 4, panes: 1, tiles: 1, tile: [4 * w, 4 * h], overlay: false });
   assert.match(s.text.Software, /^diffpoints \(core \d+\.\d+\.\d+\)$/);
 });

@@ -4,8 +4,9 @@
 import { FLAG_SIZED_RECORDS } from '../../format/dp_constants.js';
 
 // fit: rectangles shrunk to what they cover (fit_extents.h), on in the app for the image.
-// compress: the entropy-coded encoding (docs/FORMAT.md "Compressed chunk") instead of packed.
-export const DEFAULT_BUILD = { eps: 0.02, delta: 0, grid: 70, curvature: 'quadric', simplify: true, fit: true, compress: false };
+// compress: the entropy-coded encoding (docs/FORMAT.md "Compressed chunk") instead of packed,
+// on in the app: what it builds is what it shares (60% less than packed on the teapot).
+export const DEFAULT_BUILD = { eps: 0.02, delta: 0, grid: 70, curvature: 'quadric', simplify: true, fit: true, compress: true };
 
 /** Panel values → the core's build options (delta 0: the core's own default). */
 export function coreOptions(b = DEFAULT_BUILD) {

@@ -34,7 +34,7 @@ export function createPanel(container, o) {
 
   // --- build ---
   const build = { ...o.build, rebuild: () => o.onRebuild({ ...buildValues() }) };
-  const buildValues = () => ({ eps: build.eps, delta: build.delta, grid: build.grid, curvature: build.curvature, simplify: build.simplify, fit: build.fit });
+  const buildValues = () => ({ eps: build.eps, delta: build.delta, grid: build.grid, curvature: build.curvature, simplify: build.simplify, fit: build.fit, compress: build.compress });
   const fb = gui.addFolder('Build');
   let rebuildTimer = null;
   const rebuildSoon = () => {
