@@ -23,9 +23,10 @@ const ROT_MAX = 1 << 23;
 const CURV_CODES = 16384;
 const LOG_RANGE = 16;
 
-// Per context and slot, one lookup: the slot's symbol s (bits 25…31), its frequency f (bits
-// 12…24, up to 4096) and the slot's offset in s's range (bits 0…11).
-const slotEntry = new Uint32Array(CONTEXTS * TOTAL);
+// Per context: the symbol of every slot (bytes, to stay in cache), and per symbol (128 a
+// context) its frequency (bits 12…24, up to 4096) and cumulative start (bits 0…11).
+const slotSymbol = new Uint8Array(CONTEXTS * TOTAL);
+const symbolRange = new Uint32Array(CONTEXTS * 128);
 // |ku| · diagonal of every magnitude code, computed once
 let curvatureTable = null;
 
@@ -44,6 +45,8 @@ const roundClamped = (v, limit) => (v === v ? Math.min(limit, Math.max(-limit, M
 const ringQ = new Int32Array(3 * WINDOW), ringF = new Float64Array(4 * WINDOW), ringK = new Float64Array(2 * WINDOW);
 const ringC = new Int32Array(5 * WINDOW); // curv, negative, rho, w, h
 const coderState = new Uint32Array(2); // the rANS state x, the low bits' buffer
+const FIELDS = 8; // tables POS … RHO, coded in every DP
+const fields = new Uint32Array(FIELDS);
 
 /** The fewest bytes a compressed payload of `count` DPs can take (a bit a DP, the writer pads). */
 export function compressedMinPayload(count) {
@@ -90,12 +93,13 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     for (let s = 0; s < n; s++) {
       const f = varint();
       if (f > TOTAL) fail(at, 'compressed chunk table does not sum to 4096');
-      for (let slot = 0; slot < f && sum + slot < TOTAL; slot++) slotEntry[c * TOTAL + sum + slot] = ((s << 25) | (f << 12) | slot) >>> 0;
+      if (sum + f <= TOTAL) slotSymbol.fill(s, c * TOTAL + sum, c * TOTAL + sum + f);
+      symbolRange[c * 128 + s] = (f << 12) | (sum & 0xfff);
       sum += f;
     }
     if (n > 0 && sum !== TOTAL) fail(at, 'compressed chunk table does not sum to 4096');
     // a table left out decodes to a symbol past the tokens, which value() refuses
-    if (n === 0) slotEntry.fill(((UNUSED << 25) | (TOTAL << 12)) >>> 0, c * TOTAL, (c + 1) * TOTAL);
+    if (n === 0) slotSymbol.fill(UNUSED, c * TOTAL, (c + 1) * TOTAL);
   }
   const streamAt = p - start;
   const streamBytes = varint();
@@ -125,8 +129,8 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
   // Reads past the stream's end read zeros and leave rp beyond rEnd (checked at the end).
   const value = (c) => {
     let x = st[0];
-    const e = slotEntry[c * TOTAL + (x & (TOTAL - 1))], t = e >>> 25;
-    x = ((e >>> 12) & 0x1fff) * (x >>> SCALE_BITS) + (e & 0xfff);
+    const slot = x & (TOTAL - 1), t = slotSymbol[c * TOTAL + slot], range = symbolRange[c * 128 + t];
+    x = (range >>> 12) * (x >>> SCALE_BITS) + slot - (range & 0xfff);
     while (x < LOW) {
       x = (x << 8) | (rp < rEnd ? bytes[rp] : 0);
       rp++;
@@ -178,10 +182,10 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     // the two axes across the reference's normal, then the one along it, predicted to put
     // the step on the reference's paraboloid (normal_axis, along_normal)
     const axis = Math.abs(g1) > Math.abs(g0) ? (Math.abs(g2) > Math.abs(g1) ? 2 : 1) : Math.abs(g2) > Math.abs(g0) ? 2 : 0;
-    let d0 = 0, d1 = 0, d2 = 0;
-    if (axis !== 0) d0 = unzig(value(POS));
-    if (axis !== 1) d1 = unzig(value(axis === 0 ? POS : POS + 1));
-    if (axis !== 2) d2 = unzig(value(POS + 1));
+    // fields 2…9 follow in every DP: read in one loop (one call site V8 inlines), then used
+    for (let c = 0; c < FIELDS; c++) fields[c] = value(POS + c);
+    const ta = unzig(fields[0]), tb = unzig(fields[1]);
+    let d0 = axis === 0 ? 0 : ta, d1 = axis === 0 ? ta : axis === 1 ? 0 : tb, d2 = axis === 2 ? 0 : tb;
     const ga = axis === 0 ? g0 : axis === 1 ? g1 : g2;
     let along = 0;
     if (ga !== 0) {
@@ -198,7 +202,7 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
       }
       along = roundClamped((65535 * height - sum) / ga, 65535);
     }
-    const dn = unzig(value(POS_N)) + along;
+    const dn = unzig(fields[POS_N - POS]) + along;
     if (axis === 0) d0 = dn; else if (axis === 1) d1 = dn; else d2 = dn;
     q0 += d0; q1 += d1; q2 += d2;
     if (q0 < 0 || q0 > 65535 || q1 < 0 || q1 > 65535 || q2 < 0 || q2 > 65535) {
@@ -217,9 +221,9 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
       pi = roundClamped((rkv * b) / TURN, ROT_MAX);
       pj = roundClamped(-(rku * a) / TURN, ROT_MAX);
     }
-    const ri = pi + unzig(value(ROT));
-    const rj = pj + unzig(value(ROT + 1));
-    const rk = unzig(value(ROT + 2));
+    const ri = pi + unzig(fields[ROT - POS]);
+    const rj = pj + unzig(fields[ROT + 1 - POS]);
+    const rk = unzig(fields[ROT + 2 - POS]);
     if (Math.abs(ri) > ROT_MAX || Math.abs(rj) > ROT_MAX || Math.abs(rk) > ROT_MAX) {
       fail(streamAt, 'compressed frame step out of range');
     }
@@ -234,13 +238,13 @@ export function decodeCompressedChunk(bytes, start, end, count, firstSrc, h, o, 
     oU[i3] = 1 - 2 * (fy * fy + fz * fz); oU[i3 + 1] = 2 * (fx * fy + fw * fz); oU[i3 + 2] = 2 * (fx * fz - fw * fy);
     oV[i3] = 2 * (fx * fy - fw * fz); oV[i3 + 1] = 1 - 2 * (fx * fx + fz * fz); oV[i3 + 2] = 2 * (fy * fz + fw * fx);
     oN[i3] = 2 * (fx * fz + fw * fy); oN[i3 + 1] = 2 * (fy * fz - fw * fx); oN[i3 + 2] = 1 - 2 * (fx * fx + fy * fy);
-    const cv = value(CURV);
+    const cv = fields[CURV - POS];
     const m = curv + unzig(cv >>> 1);
     if (m < 0 || m > CURV_CODES) fail(streamAt, 'compressed curvature code out of range');
     if (m === 0 && (cv & 1) === 1) fail(streamAt, 'compressed curvature: a sign on a flat DP');
     curv = m;
     negative ^= cv & 1;
-    const r = rho + unzig(value(RHO));
+    const r = rho + unzig(fields[RHO - POS]);
     if (r < 0 || r > 255) fail(streamAt, 'compressed rho code out of range');
     rho = r;
     const mag = m === 0 ? 0 : curvatureTable[m] / diagonal;

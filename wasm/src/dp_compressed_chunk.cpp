@@ -537,13 +537,17 @@ void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, u
     const State r = win.size() > 0 ? win.back(int(back)) : State();
     State s = r;
     CompressedRecord& rec = out[k];
+    // Tables kPosT1 … kRho are coded in every DP, in this order: read, then used (as the JS
+    // decoder does, so both meet a damaged stream's errors in the same order).
+    uint32_t fields[kRho - kPosT1 + 1];
+    for (int c = kPosT1; c <= kRho; ++c) fields[c - kPosT1] = next(Context(c));
     double g[3];
     const int axis = normal_axis(r, grid, g);
     int64_t dq[3];
     for (int c = 0, t = 0; c < 3; ++c)
-      if (c != axis) dq[c] = unzigzag(next(Context(kPosT1 + t++)));
+      if (c != axis) dq[c] = unzigzag(fields[t++]);
     dq[axis] = 0;
-    dq[axis] = unzigzag(next(kPosN)) + along_normal(r, grid, g, axis, dq, mode);
+    dq[axis] = unzigzag(fields[kPosN - kPosT1]) + along_normal(r, grid, g, axis, dq, mode);
     for (int c = 0; c < 3; ++c) {
       const int64_t q = r.q[c] + dq[c];
       if (q < 0 || q > 65535) fail(stream_at, "compressed position off the 16-bit grid");
@@ -553,19 +557,19 @@ void decode_compressed_chunk(const uint8_t* data, size_t size, uint32_t count, u
     int32_t predicted[3], turn[3];
     predicted_turn(r, grid, dq, mode, predicted);
     for (int c = 0; c < 3; ++c) {
-      const int64_t v = predicted[c] + unzigzag(next(Context(kRotU + c)));
+      const int64_t v = predicted[c] + unzigzag(fields[kRotU + c - kPosT1]);
       if (v < -kRotMax || v > kRotMax) fail(stream_at, "compressed frame step out of range");
       turn[c] = int32_t(v);
     }
     s.step_frame(turn);
     frame_of(s.frame, rec.d.frame);
-    const uint32_t cv = next(kCurv);
+    const uint32_t cv = fields[kCurv - kPosT1];
     const int64_t curv = r.curv + unzigzag(cv >> 1);
     if (curv < 0 || curv > kCurvCodes) fail(stream_at, "compressed curvature code out of range");
     if (curv == 0 && (cv & 1)) fail(stream_at, "compressed curvature: a sign on a flat DP");
     s.curv = int32_t(curv);
     s.negative = r.negative != bool(cv & 1);
-    const int64_t rho = r.rho + unzigzag(next(kRho));
+    const int64_t rho = r.rho + unzigzag(fields[kRho - kPosT1]);
     if (rho < 0 || rho > 255) fail(stream_at, "compressed rho code out of range");
     s.rho = int32_t(rho);
     s.ku = curvature_of(s.curv, s.negative, grid.diagonal);
