@@ -27,6 +27,9 @@ const LOG_RANGE = 16;
 // context) its frequency (bits 12…24, up to 4096) and cumulative start (bits 0…11).
 const slotSymbol = new Uint8Array(CONTEXTS * TOTAL);
 const symbolRange = new Uint32Array(CONTEXTS * 128);
+// UNUSED's range is the whole table, so the state stays in [2^23, 2^31) until wide()
+// refuses the symbol (a zero frequency would zero the state: renormalising would not end)
+for (let c = 0; c < CONTEXTS; c++) symbolRange[c * 128 + UNUSED] = TOTAL << 12;
 // |ku| · diagonal of every magnitude code, computed once
 let curvatureTable = null;
 

@@ -7,6 +7,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { callCore } from '../cli/core_node.js';
+import { decodeCompressedChunk } from '../format/compressed_chunk.js';
 import { DPDecoder, decodeDP } from '../format/dp_decoder.js';
 import { DPFormatError } from '../format/dp_format_error.js';
 import { models, run, tempDir } from './cli_helpers.js';
@@ -86,6 +87,17 @@ for (const [model, options] of cases) {
     });
   });
 }
+
+test('a field whose table the chunk leaves out is refused, whatever the rANS state', () => {
+  // model 1, mode 0, twelve empty tables, a 4-byte stream whose state 2^23 has slot 0: the
+  // first DP's first field (table 2) has no table. A zero frequency there once zeroed the
+  // state, and renormalising never ended (found by bench/fuzz_js_decoder.js --reseal).
+  const payload = Uint8Array.of(1, 0, ...new Array(12).fill(0), 4, 0x00, 0x80, 0x00, 0x00);
+  const h = { bboxMin: [0, 0, 0], bboxMax: [1, 1, 1], diagonal: Math.sqrt(3), sampleCount: 10, sizedRecords: false };
+  const o = { src: new Uint32Array(1), position: new Float32Array(3), u: new Float32Array(3), v: new Float32Array(3), n: new Float32Array(3), ku: new Float32Array(1), kv: new Float32Array(1) };
+  assert.throws(() => decodeCompressedChunk(payload, 0, payload.length, 1, 0, h, o, new Uint8Array(1), new Uint8Array(1), (at, m) => { throw new Error(m); }),
+    /compressed chunk codes a field its tables leave out/);
+});
 
 test('the cases above exercise all four prediction modes in both decoders', () => {
   assert.deepEqual([...modesSeen].sort(), [0, 1, 2, 3]);

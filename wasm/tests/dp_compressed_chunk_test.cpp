@@ -12,6 +12,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <stdexcept>
 #include <tuple>
 
 #include "analytic_meshes.h"
@@ -116,6 +117,24 @@ TEST(DpFileCompressed, PredictionsFollowTheReferencesSecondOrderSurface) {
   const size_t right = write_dp_file(b, DpEncoding::Compressed).size(), wrong = write_dp_file(turned, DpEncoding::Compressed).size();
   std::printf("[compressed] torus: %zu bytes, %zu with the curvatures' signs turned\n", right, wrong);
   EXPECT_LT(right, wrong * 9 / 10);
+}
+
+// Model 1, mode 0, twelve empty tables and a stream whose state 2^23 has slot 0: the first
+// DP's first field has no table (the JS decoder once hung on it; tests/dp_compressed.test.js).
+TEST(DpFileCompressed, AFieldWhoseTableIsLeftOutIsRefused) {
+  std::vector<uint8_t> payload{1, 0};
+  payload.insert(payload.end(), 12, 0);
+  payload.insert(payload.end(), {4, 0x00, 0x80, 0x00, 0x00});
+  const CodecFrame f{Vec3::Zero(), Vec3::Ones(), 0.1};
+  std::vector<uint32_t> src;
+  std::vector<CompressedRecord> out;
+  try {
+    decode_compressed_chunk(payload.data(), payload.size(), 1, 0, 10, f, false, src, out,
+                            [](size_t, const std::string& why) { throw std::runtime_error(why); });
+    FAIL() << "decoded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "compressed chunk codes a field its tables leave out");
+  }
 }
 
 TEST(DpFileCompressed, FittedPatchesRoundTripWithinTheBounds) {
