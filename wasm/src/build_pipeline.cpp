@@ -210,8 +210,9 @@ void build_parametric(std::string_view bytes, const std::string& name, const std
 // Margin of a mesh tile beyond its ring, in median sample spacings: room for the quadric
 // fit's four rings around a ring vertex on irregular meshes, whose edges run to ~2 spacings.
 constexpr double kMeshTileMarginSpacings = 8.0;
-// Steps after step 0 built inside the mesh tiles: each quarters the DPs about, and after two
-// a model's DPs are a few percent of its vertices (bench/scale.js), few enough to hold whole.
+// Steps after step 0 built inside the mesh tiles: after step 1 a torus's DPs are 12–15% of
+// its vertices (bench/scale.js). A second step in the tiles kept 4M vertices no smaller
+// (661 MB against 663) for 22% more CPU: its ring makes every tile larger.
 constexpr int kMeshTileLaterSteps = 1;
 // A mesh tile's side in median spacings: about 2^15 vertices where the surface crosses it
 // flat, plus its ring and margin. A tile's mesh, frames and one-ring simplification take about
@@ -219,9 +220,9 @@ constexpr int kMeshTileLaterSteps = 1;
 // auto_tile_size (2^17 vertices) took 542 MB, for 25% more CPU time (the rings).
 constexpr double kMeshTileSide = 181.0;
 
-// A hierarchical build of a mesh too big for one tile (mesh_tiles.h): step 0 made tile by tile
-// from the repaired soup, which stands in for the mesh in every seam check; the rest of the
-// hierarchy from step 0's DPs, as build_hierarchy makes it. Returns false (nothing done) where
+// A hierarchical build of a mesh too big for one tile (mesh_tiles.h): the first steps made
+// tile by tile from the repaired soup, which stands in for the mesh in every seam check; the
+// rest of the hierarchy from the last of those steps' DPs, as build_hierarchy makes it. Returns false (nothing done) where
 // the model fits in one tile: the mesh is then made whole and built as always.
 bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOptions& o, const ProgressFn& progress,
                          StageClock& clock, BuildResult& r) {

@@ -116,12 +116,15 @@ TileOutcome build_tile(const MeshSoup& soup, const std::vector<uint32_t>& faces,
   }
   using Clock = std::chrono::steady_clock;
   auto t0 = Clock::now();
+  out.kept.ids = std::move(ids);
+  out.kept.dps = std::move(dps);
+  // Each step keeps a subset of the DPs the last one kept.
   auto keep = [&](const std::vector<uint32_t>& kept) {
     TileKept next;
     size_t own = 0;
     for (uint32_t k : kept) {
-      next.ids.push_back(out.kept.ids.empty() ? ids[k] : out.kept.ids[k]);
-      next.dps.push_back(out.kept.ids.empty() ? dps[k] : out.kept.dps[k]);
+      next.ids.push_back(out.kept.ids[k]);
+      next.dps.push_back(out.kept.dps[k]);
       own += grid.tile_of(next.dps.back().x) == tile;
     }
     out.kept = std::move(next);
@@ -130,8 +133,7 @@ TileOutcome build_tile(const MeshSoup& soup, const std::vector<uint32_t>& faces,
     out.ms_per_step.push_back(std::chrono::duration<double, std::milli>(now - t0).count());
     t0 = now;
   };
-  keep(simplify_mesh(dps, vertices, mesh, o.shrink));
-  std::vector<DifferentialPoint>().swap(dps);
+  keep(simplify_mesh(out.kept.dps, vertices, mesh, o.shrink));
   // The later steps on what the tile kept, as build_hierarchy makes them.
   for (int j = 1; j < o.steps; ++j) {
     grow_rectangles(out.kept.dps, o.eps, o.eps, std::ldexp(o.delta, j));

@@ -30,24 +30,34 @@ bool near_inner_border(const TileGrid& grid, size_t tile, const Vec3& x, double 
   return false;
 }
 
-// Mends one tile's border: for each uncovered sample (in order), unless a DP taken back
-// already covers it, the nearest of `candidates` (its tile's kept DPs that the union lacks)
-// that covers it. Returns the positions in `candidates` taken; counts the samples none covers.
-std::vector<size_t> mend_tile(const std::vector<const DifferentialPoint*>& candidates,
-                              const std::vector<OrientedPoint>& uncovered, size_t& still_uncovered) {
+// Both menders' rule: for each sample (in order), unless a DP taken back already covers it,
+// the nearest of `candidates` that covers it (the first of equally near ones). Returns the
+// positions in `candidates` taken; counts the samples none covers.
+std::vector<size_t> take_back(const std::vector<DifferentialPoint>& candidates,
+                              const std::vector<OrientedPoint>& samples, size_t& none_covers) {
   std::vector<size_t> taken;
-  for (const OrientedPoint& y : uncovered) {
-    if (std::any_of(taken.begin(), taken.end(), [&](size_t k) { return covers(*candidates[k], y); })) continue;
+  if (candidates.empty()) {
+    none_covers += samples.size();
+    return taken;
+  }
+  const double radius_sq = cover_radius_sq(candidates);
+  const DpCentreCloud cloud{candidates};
+  DpCentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  std::vector<std::pair<size_t, double>> near;
+  for (const OrientedPoint& y : samples) {
+    if (std::any_of(taken.begin(), taken.end(), [&](size_t k) { return covers(candidates[k], y); })) continue;
+    tree.radiusSearch(y.x.data(), radius_sq, near, nanoflann::SearchParams());
     size_t best = SIZE_MAX;
     double best_sq = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < candidates.size(); ++k) {
-      const double d_sq = (candidates[k]->x - y.x).squaredNorm();
-      if (d_sq < best_sq && covers(*candidates[k], y)) {
-        best = k;
+    for (const auto& n : near) {
+      const double d_sq = (candidates[n.first].x - y.x).squaredNorm();
+      if ((d_sq < best_sq || (d_sq == best_sq && n.first < best)) && covers(candidates[n.first], y)) {
+        best = n.first;
         best_sq = d_sq;
       }
     }
-    if (best == SIZE_MAX) ++still_uncovered;
+    if (best == SIZE_MAX) ++none_covers;
     else taken.push_back(best);
   }
   return taken;
@@ -101,10 +111,8 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
     std::vector<std::pair<uint32_t, const DifferentialPoint*>> taken;
     for (size_t t = 0; t < kept.size(); ++t) {
       if (uncovered[t].empty()) continue;
-      std::vector<const DifferentialPoint*> candidates;
-      for (const DifferentialPoint& d : kept[t].dps) candidates.push_back(&d);
-      for (size_t k : mend_tile(candidates, uncovered[t], facts.seam_uncovered))
-        taken.push_back({kept[t].ids[k], candidates[k]});
+      for (size_t k : take_back(kept[t].dps, uncovered[t], facts.seam_uncovered))
+        taken.push_back({kept[t].ids[k], &kept[t].dps[k]});
     }
     // A DP two tiles took back counts once, as the first tile (in tile order) sized it.
     std::stable_sort(taken.begin(), taken.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -153,27 +161,9 @@ std::vector<uint32_t> mend_holes(const std::vector<DifferentialPoint>& dps, cons
     rest.push_back(i);
     rest_dps.push_back(dps[i]);
   }
-  std::vector<uint32_t> taken;
-  if (!rest.empty()) {
-    const double radius_sq = cover_radius_sq(rest_dps);
-    const DpCentreCloud cloud{rest_dps};
-    DpCentreTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
-    std::vector<std::pair<size_t, double>> near;
-    nanoflann::SearchParams sorted;
-    sorted.sorted = true;
-    for (const OrientedPoint& y : holes) {
-      if (std::any_of(taken.begin(), taken.end(), [&](uint32_t r) { return covers(rest_dps[r], y); })) continue;
-      tree.radiusSearch(y.x.data(), radius_sq, near, sorted);
-      const auto hit = std::find_if(near.begin(), near.end(), [&](const auto& n) { return covers(rest_dps[n.first], y); });
-      if (hit == near.end()) ++unmended;
-      else taken.push_back(uint32_t(hit->first));
-    }
-  } else {
-    unmended = holes.size();
-  }
+  const std::vector<size_t> taken = take_back(rest_dps, holes, unmended);
   std::vector<uint32_t> out = kept;
-  for (uint32_t r : taken) out.push_back(rest[r]);
+  for (size_t r : taken) out.push_back(rest[r]);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   mended = out.size() - kept.size();
