@@ -368,18 +368,29 @@ void build_mesh(ReadSoup&& read, const std::string& name, const BuildOptions& o,
 
 // `release` frees the bytes once the mesh is read (the caller's copy of a file in
 // WebAssembly memory, which a big mesh's build should not carry).
-BuildResult build_from_file(std::string_view bytes, const std::function<void()>& release, const std::string& name,
+BuildResult build_from_file(ByteSource& src, const std::function<void()>& release, const std::string& name,
                             const BuildOptions& options, const ProgressFn& progress) {
   check_options(options, name);
-  if (bytes.empty()) throw InputError(name + ": file is empty");
+  if (src.size() == 0) throw InputError(name + ": file is empty");
   BuildResult r;
   r.eps = options.eps;
   const std::string ext = lower_extension(name);
-  if (ext == "bpt" || (ext == "obj" && obj_has_freeform(bytes))) {
-    build_parametric(bytes, name, ext, options, progress, r);
-  } else if (ext == "obj" || ext == "ply" || ext == "off" || ext == "stl") {
+  if (ext == "bpt" || ext == "obj") {
+    std::string storage;
+    const std::string_view bytes = read_all(src, storage);
+    if (ext == "bpt" || obj_has_freeform(bytes)) {
+      build_parametric(bytes, name, ext, options, progress, r);
+    } else {
+      build_mesh([&] {
+        MeshSoup soup = read_obj_soup(bytes, name);
+        std::string().swap(storage);
+        release();
+        return soup;
+      }, name, options, progress, r);
+    }
+  } else if (ext == "ply" || ext == "off" || ext == "stl") {
     build_mesh([&] {
-      MeshSoup soup = read_mesh_soup(bytes, name);
+      MeshSoup soup = read_mesh_soup(src, name);
       release();
       return soup;
     }, name, options, progress, r);
@@ -395,13 +406,20 @@ BuildResult build_from_file(std::string_view bytes, const std::function<void()>&
 
 BuildResult build_differential_points(std::string_view bytes, const std::string& name,
                                       const BuildOptions& options, const ProgressFn& progress) {
-  return build_from_file(bytes, [] {}, name, options, progress);
+  MemorySource src(bytes);
+  return build_from_file(src, [] {}, name, options, progress);
 }
 
 BuildResult build_differential_points_owning(std::string&& bytes, const std::string& name,
                                              const BuildOptions& options, const ProgressFn& progress) {
   std::string owned = std::move(bytes);
-  return build_from_file(owned, [&] { std::string().swap(owned); }, name, options, progress);
+  MemorySource src(owned);
+  return build_from_file(src, [&] { std::string().swap(owned); }, name, options, progress);
+}
+
+BuildResult build_differential_points(ByteSource& src, const std::string& name, const BuildOptions& options,
+                                      const ProgressFn& progress) {
+  return build_from_file(src, [] {}, name, options, progress);
 }
 
 BuildResult build_differential_points(const std::vector<float>& position, const std::vector<uint32_t>& index,

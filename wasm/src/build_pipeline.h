@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "byte_source.h"
 #include "differential_point.h"
 #include "dp_hierarchy.h"
 #include "mesh_reader.h"
@@ -72,6 +73,11 @@ BuildResult build_differential_points(std::string_view bytes, const std::string&
 // The same from bytes it owns, freed once a mesh is read (parametric inputs keep them).
 BuildResult build_differential_points_owning(std::string&& bytes, const std::string& name,
                                              const BuildOptions& options, const ProgressFn& progress = {});
+
+// The same from a file read in slices (byte_source.h): a binary PLY's body through a window,
+// other formats whole.
+BuildResult build_differential_points(ByteSource& src, const std::string& name, const BuildOptions& options,
+                                      const ProgressFn& progress = {});
 
 // The same from triangle arrays (read_mesh_arrays: welded, then repaired as a file is).
 BuildResult build_differential_points(const std::vector<float>& position, const std::vector<uint32_t>& index,

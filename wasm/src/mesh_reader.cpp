@@ -173,19 +173,25 @@ TriMesh mesh_from_soup(MeshSoup soup, const std::string& name, MeshReadReport& r
   return mesh;
 }
 
-MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name) {
+MeshSoup read_mesh_soup(ByteSource& src, const std::string& name) {
   const size_t base = name.find_last_of("/\\") + 1;  // npos + 1 == 0
   const size_t dot = name.find_last_of('.');
   std::string ext = dot == std::string::npos || dot < base ? "" : name.substr(dot + 1);
   for (char& c : ext) c = char(std::tolower((unsigned char)c));
   MeshSoup (*reader)(std::string_view, const std::string&) =
-      ext == "obj" ? read_obj_soup : ext == "ply" ? read_ply_soup : ext == "off" ? read_off_soup
-      : ext == "stl" ? read_stl_soup : nullptr;
-  if (!reader)
+      ext == "obj" ? read_obj_soup : ext == "off" ? read_off_soup : ext == "stl" ? read_stl_soup : nullptr;
+  if (!reader && ext != "ply")
     throw InputError(name + ": unknown mesh format" + (ext.empty() ? "" : " '." + ext + "'") +
                      " (expected .obj, .ply, .off or .stl)");
-  if (bytes.empty()) throw InputError(name + ": the file is empty");
-  return reader(bytes, name);
+  if (src.size() == 0) throw InputError(name + ": the file is empty");
+  if (!reader) return read_ply_soup(src, name);
+  std::string storage;
+  return reader(read_all(src, storage), name);
+}
+
+MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name) {
+  MemorySource src(bytes);
+  return read_mesh_soup(src, name);
 }
 
 TriMesh read_mesh(std::string_view bytes, const std::string& name, MeshReadReport* report) {

@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "byte_source.h"
 #include "mesh_reader.h"
 
 namespace dp {
@@ -79,9 +80,10 @@ inline void scale_colors_to_unit(std::vector<OpenMesh::Vec3f>& colors) {
     for (int i = 0; i < 3; ++i) c[i] = unit_channel(c[i] * s);
 }
 
-// Each takes the whole file and its name (for messages); each throws InputError.
+// Each takes the whole file, or PLY's its source (byte_source.h), and its name (for
+// messages); each throws InputError.
 MeshSoup read_obj_soup(std::string_view bytes, const std::string& name);
-MeshSoup read_ply_soup(std::string_view bytes, const std::string& name);
+MeshSoup read_ply_soup(ByteSource& src, const std::string& name);
 MeshSoup read_off_soup(std::string_view bytes, const std::string& name);
 MeshSoup read_stl_soup(std::string_view bytes, const std::string& name);
 
@@ -103,6 +105,7 @@ TriMesh mesh_from_repaired_soup(const MeshSoup& soup, MeshReadReport& r,
 void note_repairs(const MeshSoup& soup, MeshReadReport& r);
 
 // read_mesh's soup, unrepaired: the reader the extension of `name` picks. Throws InputError.
+MeshSoup read_mesh_soup(ByteSource& src, const std::string& name);
 MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name);
 // read_mesh_arrays' soup: the arrays welded by position, unrepaired. Throws InputError.
 MeshSoup read_mesh_arrays_soup(const std::vector<float>& position, const std::vector<uint32_t>& index,

@@ -1,7 +1,8 @@
 // Stanford PLY, ASCII and binary of either byte order, with faces as `element face` polygons
 // or `element tristrips` strips (as in the Igea scan). Our own rather than OpenMesh's
 // reader, which loops forever on a header without end_header, trusts element and list
-// counts, keeps only floats and ignores tristrips.
+// counts, keeps only floats and ignores tristrips. A binary body is read through a window
+// of the file (byte_source.h), so a big scan is never in memory whole; ASCII is read at once.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "byte_source.h"
 #include "input_error.h"
 #include "mesh_soup.h"
 #include "text_scanner.h"
@@ -36,9 +38,13 @@ enum class Format { ascii, little_endian, big_endian };
 struct Header {
   Format format = Format::ascii;
   std::vector<Element> elements;
-  std::string_view body;
+  size_t body_offset = 0;   // where the body starts in the file
+  size_t body_size = 0;
   size_t header_lines = 0;  // so that ASCII body lines are numbered as in the file
 };
+
+// The window a binary body is read through.
+constexpr size_t kWindow = size_t(4) << 20;
 
 size_t size_of(Type t) {
   switch (t) {
@@ -60,7 +66,8 @@ bool parse_type(std::string_view s, Type& t) {
   return false;
 }
 
-Header parse_header(std::string_view bytes, const std::string& name) {
+// `bytes`: the file's start, through end_header's line where the file is longer.
+Header parse_header(std::string_view bytes, size_t file_size, const std::string& name) {
   auto fail = [&](const std::string& what) { throw InputError(name + ": PLY header: " + what); };
   size_t end = bytes.find("\nend_header");
   if (bytes.substr(0, 3) != "ply" || end == std::string_view::npos)
@@ -69,8 +76,9 @@ Header parse_header(std::string_view bytes, const std::string& name) {
   while (body < bytes.size() && (bytes[body] == ' ' || bytes[body] == '\t' || bytes[body] == '\r')) ++body;
   if (body < bytes.size() && bytes[body] != '\n') fail("end_header is followed by more text");
   Header h;
-  h.body = bytes.substr(std::min(body + 1, bytes.size()));
-  h.header_lines = size_t(std::count(bytes.begin(), bytes.begin() + (bytes.size() - h.body.size()), '\n'));
+  h.body_offset = std::min(body + 1, file_size);
+  h.body_size = file_size - h.body_offset;
+  h.header_lines = size_t(std::count(bytes.begin(), bytes.begin() + std::min(h.body_offset, bytes.size()), '\n'));
 
   TextScanner in(bytes.substr(0, end + 1));
   in.next_line();  // "ply"
@@ -115,26 +123,49 @@ Header parse_header(std::string_view bytes, const std::string& name) {
 
   // Every item takes at least this many bytes, so absurd counts fail here, before any
   // allocation: binary values have fixed sizes, ASCII ones a digit and a separator.
-  size_t left = h.body.size() + 1;  // + 1: the last ASCII value needs no separator
+  size_t left = h.body_size + 1;  // + 1: the last ASCII value needs no separator
   for (const Element& e : h.elements) {
     size_t item = 0;
     for (const Property& p : e.props)
       item += h.format == Format::ascii ? 2 : size_of(p.list ? p.count_type : p.type);
     if (item > 0 && e.count > left / item)
       throw InputError(name + ": element '" + e.name + "' claims " + std::to_string(e.count) +
-                       " items, more than the " + std::to_string(h.body.size()) +
+                       " items, more than the " + std::to_string(h.body_size) +
                        " bytes after the header can hold (truncated or corrupt)");
     left -= e.count * item;
   }
   return h;
 }
 
-// Reads the body value by value in whichever encoding the header names.
+// The file's start: through end_header's line and a little beyond (or the whole file), read
+// a window at a time until it holds "\nend_header".
+std::string read_head(ByteSource& src) {
+  std::string head;
+  size_t searched = 0;
+  while (head.size() < src.size()) {
+    const size_t n = std::min(src.size() - head.size(), std::max<size_t>(65536, head.size()));
+    head.resize(head.size() + n);
+    src.read(head.size() - n, n, head.data() + head.size() - n);
+    const size_t end = head.find("\nend_header", searched);
+    if (end != std::string::npos && head.size() >= std::min(src.size(), end + 64)) break;
+    searched = head.size() < 11 ? 0 : head.size() - 11;
+  }
+  return head;
+}
+
+// Reads the body value by value in whichever encoding the header names: ASCII from the
+// text, binary from `src` through a window (`head`, the file's start, is its first fill).
 class Body {
  public:
-  Body(const Header& h, const std::string& name)
-      : format_(h.format), p_(h.body.data()), end_(h.body.data() + h.body.size()), text_(h.body),
-        header_lines_(h.header_lines), name_(name) {}
+  Body(const Header& h, std::string_view text, const std::string& name)
+      : format_(h.format), text_(text), header_lines_(h.header_lines), name_(name) {}
+  Body(const Header& h, ByteSource& src, std::string head, const std::string& name)
+      : format_(h.format), src_(&src), window_(std::move(head)), text_({}), header_lines_(h.header_lines),
+        name_(name) {
+    next_ = window_.size();
+    p_ = window_.data() + std::min(h.body_offset, window_.size());
+    end_ = window_.data() + window_.size();
+  }
 
   // Where the cursor is, for messages.
   std::string where(const Element& e, size_t item) const {
@@ -154,6 +185,7 @@ class Body {
       return v;
     }
     const size_t n = size_of(t);
+    if (size_t(end_ - p_) < n) refill();
     if (size_t(end_ - p_) < n) truncated(e, item);
     unsigned char b[8];
     std::memcpy(b, p_, n);
@@ -176,7 +208,7 @@ class Body {
   size_t list_length(const Property& p, const Element& e, size_t item) {
     const double n = value(p.count_type, e, item);
     const size_t least = format_ == Format::ascii ? 2 : size_of(p.type);
-    const size_t left = format_ == Format::ascii ? text_.remaining() : size_t(end_ - p_);
+    const size_t left = format_ == Format::ascii ? text_.remaining() : size_t(end_ - p_) + (src_->size() - next_);
     // range first: casting an ASCII length such as 1e300 to an integer is undefined
     if (!(n >= 0) || n > double(left / least + 1) || n != std::floor(n)) {
       if (n > double(left / least + 1)) truncated(e, item);
@@ -190,9 +222,24 @@ class Body {
   }
 
  private:
+  // What is left of the window moves to its front, and the file fills the rest.
+  void refill() {
+    const size_t left = size_t(end_ - p_), n = std::min(src_->size() - next_, std::max(kWindow, left) - left);
+    if (n == 0) return;
+    std::memmove(window_.data(), p_, left);
+    window_.resize(left + n);
+    src_->read(next_, n, window_.data() + left);
+    next_ += n;
+    p_ = window_.data();
+    end_ = p_ + window_.size();
+  }
+
   Format format_;
-  const char* p_;  // binary cursor; ASCII reads go through text_
-  const char* end_;
+  ByteSource* src_ = nullptr;
+  std::string window_;
+  size_t next_ = 0;  // the file offset the window's end reaches
+  const char* p_ = nullptr;  // binary cursor; ASCII reads go through text_
+  const char* end_ = nullptr;
   TextScanner text_;
   size_t header_lines_;
   const std::string& name_;
@@ -224,8 +271,9 @@ void add_strips(const std::vector<long long>& strip, MeshSoup& soup) {
 
 }  // namespace
 
-MeshSoup read_ply_soup(std::string_view bytes, const std::string& name) {
-  const Header h = parse_header(bytes, name);
+MeshSoup read_ply_soup(ByteSource& src, const std::string& name) {
+  std::string head = read_head(src);
+  const Header h = parse_header(head, src.size(), name);
   size_t n_points = 0;
   const Element* vertex = nullptr;
   for (const Element& e : h.elements)
@@ -257,7 +305,16 @@ MeshSoup read_ply_soup(std::string_view bytes, const std::string& name) {
   MeshSoup soup;
   soup.points.reserve(n_points);
   if (colors) soup.colors.reserve(n_points);
-  Body body(h, name);
+  for (const Element& e : h.elements)  // a triangle a face, as scans have: no doubling on the way
+    if (e.name == "face") soup.corners.reserve(3 * e.count);
+  std::string storage;  // an ASCII file, whole
+  std::string_view text;
+  if (h.format == Format::ascii) {
+    std::string().swap(head);
+    text = read_all(src, storage);
+  }
+  Body body = h.format == Format::ascii ? Body(h, text.substr(h.body_offset), name)
+                                        : Body(h, src, std::move(head), name);
   std::vector<long long> indices;  // reused: no allocation per face
   std::vector<uint32_t> polygon;
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,7 +16,9 @@
 #include <string>
 #include <vector>
 
+#include "byte_source.h"
 #include "input_error.h"
+#include "mesh_soup.h"
 #include "test_files.h"
 
 namespace dp {
@@ -187,6 +191,86 @@ TEST(MeshReaderPly, BinaryBothByteOrders) {
     EXPECT_EQ(r.faces, 2u) << be;
     EXPECT_FALSE(r.has_colors);
     EXPECT_EQ(m.point(m.vertex_handle(3))[2], 0.123456789012345) << "doubles kept exactly";
+  }
+}
+
+// A source that hands out its bytes as read() asks, and remembers the largest read.
+class CountingSource final : public ByteSource {
+ public:
+  explicit CountingSource(const std::string& bytes) : bytes_(bytes) {}
+  size_t size() const override { return bytes_.size(); }
+  void read(size_t offset, size_t n, char* dst) override {
+    largest = std::max(largest, n);
+    total += n;
+    bytes_.copy(dst, n, offset);
+  }
+  size_t largest = 0, total = 0;
+
+ private:
+  const std::string& bytes_;
+};
+
+// A grid of n × n vertices (doubles, so values land across window borders at odd offsets)
+// with a colour byte between x and z, and its quads as triangles in lists of uchar/int.
+std::string grid_ply(int n, const std::string& format) {
+  const bool ascii = format == "ascii";
+  std::string s = "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(n * n) +
+                  "\nproperty double x\nproperty uchar flags\nproperty double y\nproperty double z\nelement face " +
+                  std::to_string(2 * (n - 1) * (n - 1)) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const double x = i * 0.1 + 1e-9 * j, y = j * 0.1, z = std::sin(0.01 * i * j);
+      if (ascii) {
+        char line[96];
+        std::snprintf(line, sizeof line, "%.17g 7 %.17g %.17g\n", x, y, z);
+        s += line;
+      } else {
+        put(s, x, false);
+        s += char(7);
+        put(s, y, false);
+        put(s, z, false);
+      }
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      for (const auto& t : {std::array<int, 3>{a, b, d}, std::array<int, 3>{a, d, c}}) {
+        if (ascii) {
+          s += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+        } else {
+          s += char(3);
+          for (int k : t) put(s, int32_t(k), false);
+        }
+      }
+    }
+  return s;
+}
+
+// A binary body bigger than the reader's window (4 MB) comes through in slices no bigger
+// than the window, and reads into the same soup as the same mesh in ASCII (read whole).
+TEST(MeshReaderPly, BinaryBodyReadThroughAWindow) {
+  const int n = 420;  // 176k vertices of 25 bytes and 350k faces of 13: 9 MB
+  const std::string binary = grid_ply(n, "binary_little_endian"), ascii = grid_ply(n, "ascii");
+  ASSERT_GT(binary.size(), size_t(8) << 20);
+  CountingSource src(binary);
+  const MeshSoup a = read_mesh_soup(src, "grid.ply");
+  EXPECT_LE(src.largest, size_t(4) << 20) << "no read bigger than the window";
+  EXPECT_EQ(src.total, binary.size()) << "every byte read once";
+  const MeshSoup b = read_mesh_soup(ascii, "grid.ply");
+  ASSERT_EQ(a.points.size(), size_t(n) * n);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_TRUE(a.points == b.points);
+  EXPECT_TRUE(a.corners == b.corners);
+  EXPECT_EQ(a.corners.size(), size_t(6) * (n - 1) * (n - 1));
+  // cut short in the second window: refused as truncated, with the item it stopped at
+  const std::string cut = binary.substr(0, (size_t(6) << 20) + 3);
+  CountingSource cut_src(cut);
+  try {
+    read_mesh_soup(cut_src, "cut.ply");
+    ADD_FAILURE() << "a truncated file was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("face "), std::string::npos) << e.what();
   }
 }
 

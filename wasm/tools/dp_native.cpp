@@ -13,7 +13,6 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "build_pipeline.h"
 #include "coverage.h"
@@ -85,11 +84,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: cannot open\n", model.c_str());
     return 1;
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string bytes = buffer.str();
+  // One copy of the file, freed once it is read unless --holes samples the model again.
+  in.seekg(0, std::ios::end);
+  std::string bytes(size_t(in.tellg()), '\0');
+  in.seekg(0);
+  in.read(bytes.data(), std::streamsize(bytes.size()));
   try {
-    dp::BuildResult result = dp::build_differential_points(bytes, model, options);
+    dp::BuildResult result = holes ? dp::build_differential_points(bytes, model, options)
+                                   : dp::build_differential_points_owning(std::move(bytes), model, options);
     size_t nodes = 0;
     const dp::DpEncoding encoding =
         raw ? dp::DpEncoding::Raw : compress ? dp::DpEncoding::Compressed : dp::DpEncoding::Packed;
