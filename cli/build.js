@@ -6,7 +6,7 @@ import { writeFile } from 'node:fs/promises';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
 import { callCore } from './core_node.js';
-import { UsageError, readInput, parseNumber } from './args.js';
+import { UsageError, openInputSource, parseNumber } from './args.js';
 
 export const buildUsage =
   'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--workers N] [--tile-size S] [--json]';
@@ -60,12 +60,17 @@ export async function buildCommand(argv) {
     options.curvature = values.curvature;
   }
   const out = values.output ?? path.basename(model).replace(/\.[^.]*$/, '') + '.dp';
-  const bytes = await readInput(model);
+  const source = await openInputSource(model);
   const showProgress = process.stderr.isTTY && !values.json;
   const progress = showProgress
     ? (stage, done, total) => process.stderr.write(`\r${stage} ${done}/${total}   `)
     : undefined;
-  const result = await callCore('build', bytes, model, options, progress);
+  let result;
+  try {
+    result = await callCore('build', source, model, options, progress);
+  } finally {
+    source.close();
+  }
   if (showProgress) process.stderr.write('\n');
   await writeFile(out, result.file);
   const report = { ...JSON.parse(result.report), output: out };

@@ -292,13 +292,13 @@ async function streamURL(url, meta) {
 
 // --- building a model in the worker -------------------------------------------------------
 
-/** input: { name, bytes | mesh, coreName, url? } (bytes may be fetched from url). */
+/** input: { name, bytes | file | mesh, coreName, url? } (bytes may be fetched from url). */
 async function buildModel(input, { keepView = false } = {}) {
   const gen = ++generation;
   hook.busy = true;
   let bytes = input.bytes;
   try {
-    if (!bytes && !input.mesh && input.url) {
+    if (!bytes && !input.mesh && !input.file && input.url) {
       setBusy(`fetching ${input.name}`, 0, 0);
       const res = await fetch(input.url);
       if (!res.ok) throw new Error(`could not fetch ${input.url}: HTTP ${res.status}`);
@@ -320,8 +320,9 @@ async function buildModel(input, { keepView = false } = {}) {
     hook.progressLog = [];
     if (buildsInFlight > 0) core.cancel(); // a newer model replaces the one being built
     buildsInFlight++;
-    // handed over to the worker: a copy, so that a rebuild finds its input still here
-    const handed = input.mesh ? { position: input.mesh.position.slice(), index: input.mesh.index.slice() } : bytes.slice();
+    // handed over to the worker: a copy, so that a rebuild finds its input still here (a File
+    // is a handle: the worker reads it in slices)
+    const handed = input.mesh ? { position: input.mesh.position.slice(), index: input.mesh.index.slice() } : input.file ?? bytes.slice();
     out = await core.build(handed, input.coreName ?? input.name, options, (stage, done, total) => {
       if (gen !== generation) return;
       if (hook.progressLog.length < 1000) hook.progressLog.push([stage, done, total]);

@@ -50,12 +50,13 @@ export class CoreClient {
   }
 
   /**
-   * input: the file's bytes, or a triangle mesh {position, index} (typed arrays), handed
-   * over (transferred: the caller keeps no copy). Resolves to {report, file, reference?}
-   * (reference: {position, normal, index, doubleSided} when options.reference).
+   * input: the file's bytes or a triangle mesh {position, index} (typed arrays), handed
+   * over (transferred: the caller keeps no copy), or a File (the worker reads it in slices).
+   * Resolves to {report, file, reference?} (reference: {position, normal, index,
+   * doubleSided} when options.reference).
    */
   build(input, name, options, onProgress) {
-    const buffers = ArrayBuffer.isView(input) ? [input.buffer] : [input.position.buffer, input.index.buffer];
+    const buffers = input instanceof Blob ? [] : ArrayBuffer.isView(input) ? [input.buffer] : [input.position.buffer, input.index.buffer];
     return this.request({ type: 'build', input, name, options }, onProgress, [...new Set(buffers)]);
   }
 

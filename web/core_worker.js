@@ -1,5 +1,6 @@
 // Module web worker that owns the WebAssembly core, so the page never freezes.
-// in:  {id, type: 'build', input, name, options}   input: the file's bytes (Uint8Array) or a
+// in:  {id, type: 'build', input, name, options}   input: the file's bytes (Uint8Array), the
+//        File itself (read a slice at a time: a big scan is never in memory whole), or a
 //        triangle mesh {position, index} (typed arrays; glTF and Draco, unpacked by the page)
 //    | {id, type: 'reference', bytes, name}        the model's reference geometry alone
 //    | {id, type: 'kthNeighbourDistances', position, k}   the splat radii
@@ -19,6 +20,13 @@ corePromise.then(
 
 const referenceBuffers = (g) => (g ? [g.position.buffer, g.normal.buffer, g.index.buffer] : []);
 
+// A File as the core's source (wasm_api.cpp's JsByteSource): slices read synchronously, as
+// the core asks for them.
+function fileSource(file) {
+  const reader = new FileReaderSync();
+  return { size: file.size, read: (offset, length) => new Uint8Array(reader.readAsArrayBuffer(file.slice(offset, offset + length))) };
+}
+
 onmessage = async ({ data }) => {
   const { id } = data;
   let core;
@@ -31,7 +39,8 @@ onmessage = async ({ data }) => {
     let r;
     if (data.type === 'build') {
       const progress = (stage, done, total) => postMessage({ id, type: 'progress', stage, done, total });
-      r = core.build(data.input, data.name, data.options ?? {}, progress);
+      const input = data.input instanceof Blob ? fileSource(data.input) : data.input;
+      r = core.build(input, data.name, data.options ?? {}, progress);
       if (r.ok) {
         return postMessage({ id, type: 'done', report: JSON.parse(r.report), file: r.file, reference: r.reference },
           [r.file.buffer, ...referenceBuffers(r.reference)]);

@@ -91,10 +91,39 @@ dp::BuildOptions options_from_js(const val& o) {
   return opt;
 }
 
+// A file in JS read a slice at a time: { size, read(offset, length) → Uint8Array } (a File
+// through FileReaderSync in the worker, a file descriptor in the CLI).
+class JsByteSource final : public dp::ByteSource {
+ public:
+  JsByteSource(val src, const std::string& name)
+      : src_(std::move(src)), size_(size_t(src_["size"].as<double>())), name_(name) {}
+  size_t size() const override { return size_; }
+  void read(size_t offset, size_t n, char* dst) override {
+    const val chunk = src_.call<val>("read", double(offset), double(n));
+    if (chunk.isNull() || chunk.isUndefined() || chunk["length"].as<double>() != double(n))
+      throw dp::InputError(name_ + ": could not read bytes " + std::to_string(offset) + "–" +
+                           std::to_string(offset + n) + " of the file (did it change while it was read?)");
+    val(emscripten::typed_memory_view(n, reinterpret_cast<uint8_t*>(dst))).call<void>("set", chunk);
+  }
+
+ private:
+  val src_;
+  size_t size_;
+  std::string name_;
+};
+
+// The bytes of a typed array, copied once (embind's std::string conversion copies twice).
+std::string bytes_from_js(const val& a) {
+  std::string out(a["length"].as<size_t>(), '\0');
+  val(emscripten::typed_memory_view(out.size(), reinterpret_cast<uint8_t*>(out.data()))).call<void>("set", a);
+  return out;
+}
+
 // build(input, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw,
 //       compress, reference, levels, tileSize, workers}, progress(stage, done, total))
-//   input: the file's bytes (Uint8Array), or a triangle mesh {position, index} (typed arrays:
-//   x, y, z per vertex, three vertex numbers per triangle; glTF and Draco unpacked by the page)
+//   input: the file's bytes (Uint8Array); the file as a source { size, read(offset, length) }
+//   (JsByteSource); or a triangle mesh {position, index} (typed arrays: x, y, z per vertex,
+//   three vertex numbers per triangle; glTF and Draco unpacked by the page)
 //   → {ok, report (JSON text), file, reference (reference_to_js) when options.reference}
 val build(val input, const std::string& name, val options, val progress) {
   return guarded(name, [&] {
@@ -103,13 +132,21 @@ val build(val input, const std::string& name, val options, val progress) {
         progress(std::string(stage), double(done), double(total));
     };
     const dp::BuildOptions opt = options_from_js(options);
-    const bool arrays = input.typeOf().as<std::string>() == "object" && !input.isNull() &&
-                        !val::global("ArrayBuffer").call<bool>("isView", input) && input.hasOwnProperty("position");
-    dp::BuildResult result =
-        arrays ? dp::build_differential_points(typed_array_from_js<float>(input["position"], name + ": position"),
-                                               typed_array_from_js<uint32_t>(input["index"], name + ": index"), name,
-                                               opt, report_progress)
-               : dp::build_differential_points_owning(input.as<std::string>(), name, opt, report_progress);
+    const bool object = input.typeOf().as<std::string>() == "object" && !input.isNull() &&
+                        !val::global("ArrayBuffer").call<bool>("isView", input);
+    dp::BuildResult result;
+    if (object && input.hasOwnProperty("position")) {
+      result = dp::build_differential_points(typed_array_from_js<float>(input["position"], name + ": position"),
+                                             typed_array_from_js<uint32_t>(input["index"], name + ": index"), name,
+                                             opt, report_progress);
+    } else if (object && input["read"].typeOf().as<std::string>() == "function") {
+      JsByteSource src(input, name);
+      result = dp::build_differential_points(src, name, opt, report_progress);
+    } else if (input.instanceof(val::global("Uint8Array"))) {
+      result = dp::build_differential_points_owning(bytes_from_js(input), name, opt, report_progress);
+    } else {
+      result = dp::build_differential_points_owning(input.as<std::string>(), name, opt, report_progress);
+    }
     const auto flag = [&](const char* key) {
       return !options.isUndefined() && !options.isNull() && options.hasOwnProperty(key) && options[key].as<bool>();
     };

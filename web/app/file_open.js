@@ -35,7 +35,7 @@ export function pickMain(files) {
 /**
  * Reads the chosen file(s). Returns one of
  *   { kind: 'dp', name, bytes }
- *   { kind: 'core', name, bytes, coreName }        a file the core reads
+ *   { kind: 'core', name, file, coreName }         a File the core reads in slices (never whole here)
  *   { kind: 'core', name, mesh: { position, index }, coreName, converted: true }   glTF, Draco
  */
 export async function readInput(files) {
@@ -46,10 +46,10 @@ export async function readInput(files) {
   if (!kind) {
     throw new Error(`${name}: not a model this app opens (${ACCEPT.split(',').join(' ')})`);
   }
+  if (main.size === 0) throw new Error(`${name}: the file is empty`);
+  if (kind === 'core') return { kind, name, file: main, coreName: name };
   const bytes = new Uint8Array(await main.arrayBuffer());
-  if (bytes.length === 0) throw new Error(`${name}: the file is empty`);
   if (kind === 'dp') return { kind, name, bytes };
-  if (kind === 'core') return { kind, name, bytes, coreName: name };
   let mesh;
   if (kind === 'gltf') {
     const siblings = new Map();
