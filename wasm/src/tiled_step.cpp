@@ -81,11 +81,15 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
     }
     std::sort(chosen.begin(), chosen.end());
     out.ids.reserve(chosen.size());
-    out.dps.reserve(chosen.size());
-    for (const auto& [id, at] : chosen) {
-      out.ids.push_back(id);
-      out.dps.push_back(kept[at.first].dps[at.second]);
-    }
+    for (const auto& c : chosen) out.ids.push_back(c.first);
+    // Room for every candidate too, so that the seams are merged in place below (a second
+    // copy of the union was a big model's peak).
+    size_t n_candidates = 0;
+    for (const TileKept& tile : kept)
+      for (uint32_t id : tile.ids) n_candidates += !std::binary_search(out.ids.begin(), out.ids.end(), id);
+    out.ids.reserve(chosen.size() + n_candidates);
+    out.dps.reserve(chosen.size() + n_candidates);
+    for (const auto& [id, at] : chosen) out.dps.push_back(kept[at.first].dps[at.second]);
   }
   const bool mend = facts.tiles > 1 && bool(checks);
   for (TileKept& tile : kept) {
@@ -119,23 +123,22 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
     taken.erase(std::unique(taken.begin(), taken.end(), [](const auto& a, const auto& b) { return a.first == b.first; }),
                 taken.end());
     facts.seam_added = taken.size();
-    TileKept merged;
-    merged.ids.reserve(out.ids.size() + taken.size());
-    merged.dps.reserve(out.ids.size() + taken.size());
-    size_t k = 0;
-    for (const auto& [id, d] : taken) {
-      for (; k < out.ids.size() && out.ids[k] < id; ++k) {
-        merged.ids.push_back(out.ids[k]);
-        merged.dps.push_back(out.dps[k]);
+    // Merged from the back, in the room reserved above (taken are candidates: never in out).
+    size_t i = out.ids.size(), w = out.ids.size() + taken.size(), t = taken.size();
+    out.ids.resize(w);
+    out.dps.resize(w);
+    while (t > 0) {
+      --w;
+      if (i > 0 && out.ids[i - 1] > taken[t - 1].first) {
+        --i;
+        out.ids[w] = out.ids[i];
+        out.dps[w] = out.dps[i];
+      } else {
+        --t;
+        out.ids[w] = taken[t].first;
+        out.dps[w] = *taken[t].second;
       }
-      merged.ids.push_back(id);
-      merged.dps.push_back(*d);
     }
-    for (; k < out.ids.size(); ++k) {
-      merged.ids.push_back(out.ids[k]);
-      merged.dps.push_back(out.dps[k]);
-    }
-    out = std::move(merged);
   }
   std::vector<TileKept>().swap(kept);
   return out;
