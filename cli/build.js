@@ -1,5 +1,5 @@
 // `diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N]
-//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--workers N] [--tile-size S] [--json]`
+//   [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--workers N] [--tile-size S] [--node-dps N] [--json]`
 // Writes the packed 13-byte encoding, with --raw the 62-byte records, with --compress the
 // entropy-coded chunks (docs/FORMAT.md).
 import { writeFile } from 'node:fs/promises';
@@ -9,7 +9,7 @@ import { callCore } from './core_node.js';
 import { UsageError, openInputSource, parseNumber } from './args.js';
 
 export const buildUsage =
-  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--workers N] [--tile-size S] [--json]';
+  'diffpoints build <model> -o <out.dp> [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--neighbours 8|24] [--raw | --compress] [--levels N] [--workers N] [--tile-size S] [--node-dps N] [--json]';
 
 export async function buildCommand(argv) {
   const { values, positionals } = parseArgs({
@@ -29,6 +29,7 @@ export async function buildCommand(argv) {
       levels: { type: 'string' },
       workers: { type: 'string' },
       'tile-size': { type: 'string' },
+      'node-dps': { type: 'string' },
       json: { type: 'boolean', default: false },
     },
   });
@@ -51,6 +52,10 @@ export async function buildCommand(argv) {
   if (values['tile-size'] !== undefined) {
     options.tileSize = parseNumber('--tile-size', values['tile-size']);
     if (!(options.tileSize > 0)) throw new UsageError(`--tile-size must be a positive number, got '${values['tile-size']}'`);
+  }
+  if (values['node-dps'] !== undefined) {
+    options.nodeDps = parseNumber('--node-dps', values['node-dps'], { integer: true });
+    if (!(options.nodeDps >= 1)) throw new UsageError(`--node-dps must be a positive integer, got '${values['node-dps']}'`);
   }
   if (values.grid !== undefined) options.grid = parseNumber('--grid', values.grid, { integer: true });
   if (values.curvature !== undefined) {

@@ -12,7 +12,8 @@ const dir = tempDir();
 const model = path.join(dir, 'torus.ply');
 writeFileSync(model, makeModel('torus', 20000, 3));
 const out = path.join(dir, 'torus.dp');
-const built = run(['build', model, '-o', out, '--levels', '3', '--delta', '0.1', '--eps', '0.05', '--json']);
+// nodes of about 64 DPs: the small model's levels cut into many nodes, as a big one's are
+const built = run(['build', model, '-o', out, '--levels', '3', '--delta', '0.1', '--eps', '0.05', '--node-dps', '64', '--json']);
 const report = built.code === 0 ? lastJsonLine(built.stdout) : null;
 
 const pointsOf = (stdout) => stdout.trim().split('\n').slice(1).map((l) => JSON.parse(l));
@@ -31,6 +32,21 @@ test('build --levels 3 reports its levels, nodes, memory and steps', () => {
   assert.ok(report.hierarchy.start_doublings >= 1);
   for (let j = 0; j < report.hierarchy.steps.length; j++) assert.equal(typeof report.timings_ms[`simplify_step_${j}`], 'number');
   assert.equal(typeof report.timings_ms.simplify, 'number');
+});
+
+test('by default a level of fewer than 4,096 DPs is one node, each DP stored once', () => {
+  const one = path.join(dir, 'one-node.dp');
+  const r = run(['build', model, '-o', one, '--levels', '3', '--delta', '0.1', '--eps', '0.05', '--json']);
+  assert.equal(r.code, 0, r.stderr);
+  const rep = lastJsonLine(r.stdout);
+  assert.ok(rep.hierarchy.levels.every((l) => l.dps < 4096), JSON.stringify(rep.hierarchy.levels));
+  assert.equal(rep.nodes, 3);
+  const inspected = run(['inspect', one, '--json']);
+  assert.equal(inspected.code, 0, inspected.stderr);
+  const h = lastJsonLine(inspected.stdout);
+  assert.equal(h.dps, rep.hierarchy.levels.reduce((s, l) => s + l.dps, 0), 'records: no ring copies');
+  assert.ok(rep.bytes < report.bytes, `${rep.bytes} bytes against ${report.bytes} in nodes of 64`);
+  assert.equal(run(['build', model, '-o', one, '--node-dps', '0']).code, 2, '--node-dps 0 is a usage error');
 });
 
 test('the default build is a hierarchy by the level rule; --levels 1 is the flat version-1 file', () => {

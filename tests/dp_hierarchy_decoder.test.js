@@ -20,7 +20,7 @@ const core = await loadCore();
 
 function build(name, model, args) {
   const out = path.join(dir, `${name}.dp`);
-  const r = run(['build', model, '-o', out, '--levels', '3', ...args]);
+  const r = run(['build', model, '-o', out, '--levels', '3', '--node-dps', '64', ...args]);
   assert.equal(r.code, 0, r.stderr);
   return readFileSync(out);
 }
@@ -70,7 +70,7 @@ for (const [name, bytes] of Object.entries(files)) {
       firstOf(1).offset, firstOf(1).offset + (firstOf(1).bytes >> 1),
       firstOf(0).offset, firstOf(0).offset + (firstOf(0).bytes >> 1),
       ...[0.05, 0.1, 0.25, 0.5, 0.75, 0.99].map((f) => Math.floor(bytes.length * f)),
-    ];
+    ].filter((end) => end >= header.headerBytes); // inside the header: refused, below
     const levelsSeen = new Set();
     for (const end of ends) {
       const { dec, points } = assertSameCut(bytes.subarray(0, end), `${name} cut at ${end}`);
@@ -78,6 +78,9 @@ for (const [name, bytes] of Object.entries(files)) {
       for (const p of points) levelsSeen.add(p.level);
     }
     assert.deepEqual([...levelsSeen].sort(), [0, 1, 2], 'partial files draw coarser levels where finer ones are missing');
+    const inHeader = bytes.subarray(0, header.headerBytes - 1);
+    assert.equal(core.inspect(inHeader, name, true).ok, false, 'a header cut short: the C++ reader refuses');
+    assert.throws(() => decodeHierarchy(inHeader), DPFormatError, 'and the JS one');
   });
 
   test(`${name}: a corrupted node stops the file there, both readers alike`, () => {

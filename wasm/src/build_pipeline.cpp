@@ -374,6 +374,7 @@ BuildResult build_from_file(ByteSource& src, const std::function<void()>& releas
   if (src.size() == 0) throw InputError(name + ": file is empty");
   BuildResult r;
   r.eps = options.eps;
+  r.node_dps = options.node_dps;
   const std::string ext = lower_extension(name);
   if (ext == "bpt" || ext == "obj") {
     std::string storage;
@@ -428,6 +429,7 @@ BuildResult build_differential_points(const std::vector<float>& position, const 
   check_options(options, name);
   BuildResult r;
   r.eps = options.eps;
+  r.node_dps = options.node_dps;
   build_mesh([&] { return read_mesh_arrays_soup(position, index, name); }, name, options, progress, r);
   if (r.dps.empty()) throw InputError(name + ": the model has no points");
   return r;

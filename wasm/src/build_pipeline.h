@@ -31,6 +31,7 @@ struct BuildOptions {
   int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels; 0: automatic
   double tile_size = 0.0;         // hierarchies: the first step's tile side (dp_tiles.h); <= 0: auto_tile_size
   int workers = 0;                // hierarchies: threads building tiles; 0: the hardware's (resolve_workers)
+  size_t node_dps = 0;            // hierarchies: DPs a node of the file holds, about; 0: kNodeTargetDps
 };
 
 struct StageTiming {
@@ -59,6 +60,7 @@ struct BuildResult {
   int start_doublings = 0;
   std::vector<HierarchyStep> steps;
   int workers = 1;            // threads that built the tiles
+  size_t node_dps = 0;        // options.node_dps, for the file's node table
 };
 
 // stage is one of "parse", "curvature", "sizing", "simplify", "fit", "encode"; hierarchical

@@ -124,7 +124,8 @@ std::vector<uint8_t> write_dp_hierarchy_file(const BuildResult& build, DpEncodin
   for (const DpLevel& l : build.levels) levels.push_back(l.dps);
   std::vector<DpNode> nodes;
   std::vector<std::vector<uint32_t>> members;
-  build_node_table(levels, build.bbox_min, build.bbox_max, nodes, members);
+  build_node_table(levels, build.bbox_min, build.bbox_max, nodes, members,
+                   build.node_dps > 0 ? build.node_dps : kNodeTargetDps);
 
   DpFileHeader h;
   h.encoding = encoding;

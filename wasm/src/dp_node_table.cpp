@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 
 #include "coverage.h"
 
@@ -30,17 +31,23 @@ double dp_reach(const DifferentialPoint& d) {
 
 void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels, const Vec3& bbox_min,
                       const Vec3& bbox_max, std::vector<DpNode>& nodes,
-                      std::vector<std::vector<uint32_t>>& members) {
+                      std::vector<std::vector<uint32_t>>& members, size_t node_dps) {
   nodes.clear();
   members.clear();
   const int count = int(levels.size());
   const double side = std::max((bbox_max - bbox_min).maxCoeff(), 1e-30);
-  // d0: a surface's DPs spread over about 4^d of the 8^d cells of depth d.
-  int d0 = 0;
-  while (d0 < 10 && double(levels.back().size()) / std::pow(4.0, d0) > double(kNodeTargetDps)) ++d0;
-  // One depth deeper a finer level, but never cells narrower than twice the reach of the
-  // level's 90th-percentile DP (where rectangles stop shrinking, at curvature or a mesh's
-  // cells, the ring would copy a DP into ever more cells), nor deeper than 21 (63-bit codes).
+  // A level's depth: the shallowest (and no shallower than the coarser level's) whose cells
+  // hold about node_dps of its DPs each, a surface's DPs spreading over about 4^d of
+  // the 8^d cells of depth d. One deeper per level whatever its size made nodes of a few DPs
+  // on small models, each copied into the cells its reach meets: 3.3 records a DP on spot.
+  // Never cells narrower than twice the reach of the level's 90th-percentile DP (where
+  // rectangles stop shrinking, at curvature or a mesh's cells, the ring would copy a DP into
+  // ever more cells), nor deeper than 21 (63-bit codes).
+  const auto enough = [&](size_t dps, int from) {
+    int d = from;
+    while (d < 10 && double(dps) / std::pow(4.0, d) > double(node_dps)) ++d;
+    return d;
+  };
   std::vector<int> depth(count);
   for (int k = count - 1; k >= 0; --k) {
     std::vector<double> reach;
@@ -51,8 +58,8 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
       const double r90 = reach[reach.size() * 9 / 10];
       if (r90 > 0.0) cap = std::clamp(int(std::floor(std::log2(side / (2.0 * r90)))), 0, kMaxDepth);
     }
-    const int wanted = k == count - 1 ? std::min(d0, cap) : std::min(depth[k + 1] + 1, cap);
-    depth[k] = k == count - 1 ? wanted : std::max(wanted, depth[k + 1]);
+    const int coarser = k == count - 1 ? 0 : depth[k + 1];
+    depth[k] = std::max(coarser, std::min(enough(levels[k].size(), coarser), cap));
   }
   // (level, cell code) → node, coarsest level first; std::map keeps each level in Morton order.
   std::vector<std::map<uint64_t, std::vector<uint32_t>>> cells(count);
@@ -78,6 +85,15 @@ void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels,
   // Cells of coarser levels that hold no DPs but contain finer ones: empty parents.
   for (int k = 0; k + 1 < count; ++k)
     for (const auto& entry : cells[k]) cells[k + 1].try_emplace(parent_code(k, entry.first));
+  // Cells of finer levels that hold none of their DPs under a coarser cell that does (only its
+  // ring reached in, the finer rectangles reach less): empty children, so that a complete
+  // file's cut is level 0 everywhere.
+  for (int k = count - 1; k > 0; --k) {
+    std::set<uint64_t> parents;
+    for (const auto& entry : cells[k - 1]) parents.insert(parent_code(k - 1, entry.first));
+    for (const auto& entry : cells[k])
+      if (!parents.count(entry.first)) cells[k - 1].try_emplace(entry.first << (3 * (depth[k - 1] - depth[k])));
+  }
   std::vector<std::map<uint64_t, uint32_t>> index(count);
   for (int k = count - 1; k >= 0; --k) {
     const double cell = side / double(1u << depth[k]);

@@ -1,7 +1,7 @@
 // The node table of a version-2 .dp file (docs/FORMAT.md): an octree over the levels of a DP
-// hierarchy. The coarsest level's nodes are cells of depth d0 of the cube around the bounding
-// box, and each finer level one depth deeper (or as deep, where its rectangles stop
-// shrinking), so a node's children are the nodes of the level below inside its cell. A DP belongs to every cell its reach meets (an overlap
+// hierarchy. Each level's nodes are cells of the cube around the bounding box, as deep as
+// holds about kNodeTargetDps DPs a cell and never shallower than the coarser level's, so a
+// node's children are the nodes of the level below inside its cell. A DP belongs to every cell its reach meets (an overlap
 // ring): whatever a level covers inside a cell, that cell's node covers on its own, so a cut
 // that draws some regions at one level and their neighbours at another has no seam holes.
 #pragma once
@@ -15,7 +15,7 @@ namespace dp {
 
 constexpr uint32_t kNoParent = 0xFFFFFFFFu;
 constexpr size_t kDpNodeBytes = 44;
-// The coarsest level's cells are made small enough to hold about this many DPs each.
+// A level's cells are made small enough to hold about this many DPs each (by default).
 constexpr size_t kNodeTargetDps = 4096;
 
 struct DpNode {
@@ -41,7 +41,7 @@ double dp_reach(const DifferentialPoint& d);
 // and chunk_count are left for the writer.
 void build_node_table(const std::vector<std::vector<DifferentialPoint>>& levels, const Vec3& bbox_min,
                       const Vec3& bbox_max, std::vector<DpNode>& nodes,
-                      std::vector<std::vector<uint32_t>>& members);
+                      std::vector<std::vector<uint32_t>>& members, size_t node_dps = kNodeTargetDps);
 
 // Children of each node (indices, ascending): up to 8, or 1 where two levels share a depth.
 std::vector<std::vector<uint32_t>> node_children(const std::vector<DpNode>& nodes);

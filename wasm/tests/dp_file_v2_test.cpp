@@ -53,7 +53,7 @@ TEST(DpFileV2, RoundTripsLevelsAndNodes) {
   EXPECT_TRUE(f.incomplete.empty()) << f.incomplete;
   ASSERT_EQ(f.levels.size(), 3u);
   ASSERT_EQ(f.nodes.size(), b.nodes);
-  EXPECT_GT(b.nodes, 8u);
+  EXPECT_GT(b.nodes, f.levels.size()) << "some level is more than one node: ring copies and partial cuts are exercised";
   std::vector<std::vector<DifferentialPoint>> levels(3);
   for (size_t i = 0; i < f.nodes.size(); ++i) {
     ASSERT_TRUE(f.present[i]);

@@ -1,7 +1,7 @@
 // Native twin of `diffpoints build` for benchmarks: the same pipeline without WebAssembly,
 // so one run can report native and WASM times side by side.
 //   dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature taubin|quadric] [--no-simplify] [--fit] [--raw]
-//             [--compress] [--levels N] [--workers N] [--tile-size S] [--holes]
+//             [--compress] [--levels N] [--workers N] [--tile-size S] [--node-dps N] [--holes]
 // Prints the build report as one JSON line, with "cpu_ms": the process's CPU time up to the end
 // of the build and encode (what a busy host inflates far less than wall time) and "wall_ms",
 // the same in wall-clock time (what more workers shorten). --holes adds "uncovered": per level (one for a
@@ -43,7 +43,7 @@ std::vector<dp::OrientedPoint> dense_samples(const std::string& bytes, const std
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw] [--compress] [--levels N] [--workers N] [--tile-size S] [--holes]\n");
+    std::fprintf(stderr, "usage: dp_native <model> [-o out.dp] [--eps E] [--delta D] [--grid N] [--curvature C] [--no-simplify] [--fit] [--raw] [--compress] [--levels N] [--workers N] [--tile-size S] [--node-dps N] [--holes]\n");
     return 2;
   }
   dp::BuildOptions options;
@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
       else if (flag == "--levels") options.levels = std::atoi(value.c_str());
       else if (flag == "--workers") options.workers = std::atoi(value.c_str());
       else if (flag == "--tile-size") options.tile_size = std::atof(value.c_str());
+      else if (flag == "--node-dps") options.node_dps = size_t(std::atol(value.c_str()));
       else if (flag == "--curvature")
         options.curvature = value == "taubin" ? dp::CurvatureEstimator::Taubin : dp::CurvatureEstimator::Quadric;
       else {
