@@ -20,6 +20,13 @@ corePromise.then(
 
 const referenceBuffers = (g) => (g ? [g.position.buffer, g.normal.buffer, g.index.buffer] : []);
 
+// What a build may hold: half the device's memory (navigator.deviceMemory, in GB, rounded
+// down by the browser), at most WebAssembly's 4 GB; 0 (the core's own limit) where unknown.
+function deviceMemoryLimit() {
+  const gb = self.navigator?.deviceMemory;
+  return gb > 0 ? Math.min(4, gb / 2) * 2 ** 30 : 0;
+}
+
 // A File as the core's source (wasm_api.cpp's JsByteSource): slices read synchronously, as
 // the core asks for them.
 function fileSource(file) {
@@ -40,7 +47,7 @@ onmessage = async ({ data }) => {
     if (data.type === 'build') {
       const progress = (stage, done, total) => postMessage({ id, type: 'progress', stage, done, total });
       const input = data.input instanceof Blob ? fileSource(data.input) : data.input;
-      r = core.build(input, data.name, data.options ?? {}, progress);
+      r = core.build(input, data.name, { memoryLimit: deviceMemoryLimit(), ...data.options }, progress);
       if (r.ok) {
         return postMessage({ id, type: 'done', report: JSON.parse(r.report), file: r.file, reference: r.reference },
           [r.file.buffer, ...referenceBuffers(r.reference)]);

@@ -84,6 +84,7 @@ dp::BuildOptions options_from_js(const val& o) {
   if (o.hasOwnProperty("levels")) opt.levels = o["levels"].as<int>();
   if (o.hasOwnProperty("tileSize")) opt.tile_size = o["tileSize"].as<double>();
   if (o.hasOwnProperty("nodeDps")) opt.node_dps = size_t(o["nodeDps"].as<double>());
+  if (o.hasOwnProperty("memoryLimit")) opt.memory_limit = size_t(o["memoryLimit"].as<double>());
   if (o.hasOwnProperty("workers")) opt.workers = o["workers"].as<int>();
   if (o.hasOwnProperty("neighbours")) opt.neighbour_ring = o["neighbours"].as<int>() == 24 ? 2 : 1;
   if (o.hasOwnProperty("curvature"))
@@ -121,7 +122,8 @@ std::string bytes_from_js(const val& a) {
 }
 
 // build(input, name, options {eps, delta, grid, curvature, simplify, fit, neighbours: 8|24, raw,
-//       compress, reference, levels, tileSize, workers, nodeDps}, progress(stage, done, total))
+//       compress, reference, levels, tileSize, workers, nodeDps, memoryLimit (bytes)},
+//       progress(stage, done, total))
 //   input: the file's bytes (Uint8Array); the file as a source { size, read(offset, length) }
 //   (JsByteSource); or a triangle mesh {position, index} (typed arrays: x, y, z per vertex,
 //   three vertex numbers per triangle; glTF and Draco unpacked by the page)

@@ -11,6 +11,7 @@
 #include "mesh_soup.h"
 #include "mesh_tiles.h"
 #include "parametric_sampling.h"
+#include "peak_memory.h"
 #include "patch_readers.h"
 #include "rectangle_size.h"
 #include "simplify.h"
@@ -309,6 +310,26 @@ bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOpt
   return true;
 }
 
+// What a mesh build of n vertices holds at its peak, measured on the jittered tori in
+// WebAssembly (bench/scale.js): about 160 bytes a vertex as a hierarchy built in tiles
+// (1,574 MB at 10M vertices), 1.1 kB as one flat level, whose whole mesh is held (270 MB at
+// 250k, --levels 1). A model that cannot fit is refused before its big allocations, with what
+// it needs, rather than failing an hour in.
+constexpr double kTiledBytesPerVertex = 160.0, kFlatBytesPerVertex = 1100.0;
+
+std::string megabytes(double bytes) { return std::to_string(int64_t(std::ceil(bytes / 1e6))) + " MB"; }
+
+void check_mesh_memory(size_t vertices, const BuildOptions& o, const std::string& name) {
+  const double limit = double(o.memory_limit > 0 ? o.memory_limit : memory_limit_bytes());
+  const double tiled = kTiledBytesPerVertex * double(vertices), flat = kFlatBytesPerVertex * double(vertices);
+  const double need = hierarchical(o) ? tiled : flat;
+  if (need <= limit) return;
+  throw InputError(name + ": a mesh of " + std::to_string(vertices) + " vertices needs about " + megabytes(need) +
+                   " to build" + (hierarchical(o) ? "" : " as one flat level (as a hierarchy, the default, about " +
+                                                          megabytes(tiled) + ")") +
+                   ", more than the " + megabytes(limit) + " this build may use");
+}
+
 // `read` makes the soup (from a file or from arrays), unrepaired.
 template <class ReadSoup>
 void build_mesh(ReadSoup&& read, const std::string& name, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
@@ -316,6 +337,7 @@ void build_mesh(ReadSoup&& read, const std::string& name, const BuildOptions& o,
   TriMesh mesh;
   {
     MeshSoup soup = read();
+    check_mesh_memory(soup.points.size(), o, name);
     repair_soup(soup, name, r.mesh_report);
     if (build_mesh_in_tiles(soup, name, o, progress, clock, r)) return;
     mesh = mesh_from_repaired_soup(soup, r.mesh_report);
@@ -390,6 +412,7 @@ BuildResult build_from_file(ByteSource& src, const std::function<void()>& releas
       }, name, options, progress, r);
     }
   } else if (ext == "ply" || ext == "off" || ext == "stl") {
+    if (ext == "ply") check_mesh_memory(ply_vertex_count(src, name), options, name);  // before the soup
     build_mesh([&] {
       MeshSoup soup = read_mesh_soup(src, name);
       release();

@@ -32,6 +32,7 @@ struct BuildOptions {
   double tile_size = 0.0;         // hierarchies: the first step's tile side (dp_tiles.h); <= 0: auto_tile_size
   int workers = 0;                // hierarchies: threads building tiles; 0: the hardware's (resolve_workers)
   size_t node_dps = 0;            // hierarchies: DPs a node of the file holds, about; 0: kNodeTargetDps
+  size_t memory_limit = 0;        // bytes a build may hold (a mesh needing more is refused); 0: memory_limit_bytes()
 };
 
 struct StageTiming {

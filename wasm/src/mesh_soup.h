@@ -104,6 +104,9 @@ TriMesh mesh_from_repaired_soup(const MeshSoup& soup, MeshReadReport& r,
 // The report's notes, one a repair that happened, then the soup's own.
 void note_repairs(const MeshSoup& soup, MeshReadReport& r);
 
+// The vertex count a PLY file's header declares (its header alone is read). Throws InputError.
+size_t ply_vertex_count(ByteSource& src, const std::string& name);
+
 // read_mesh's soup, unrepaired: the reader the extension of `name` picks. Throws InputError.
 MeshSoup read_mesh_soup(ByteSource& src, const std::string& name);
 MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name);

@@ -1,5 +1,7 @@
 #include "peak_memory.h"
 
+#include <cstdint>
+
 #ifdef __EMSCRIPTEN__
 #include <emscripten/heap.h>
 #else
@@ -15,6 +17,14 @@ size_t peak_memory_bytes() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return size_t(usage.ru_maxrss) * 1024;  // kilobytes on Linux
+#endif
+}
+
+size_t memory_limit_bytes() {
+#ifdef __EMSCRIPTEN__
+  return emscripten_get_heap_max();
+#else
+  return SIZE_MAX;
 #endif
 }
 

@@ -271,6 +271,13 @@ void add_strips(const std::vector<long long>& strip, MeshSoup& soup) {
 
 }  // namespace
 
+size_t ply_vertex_count(ByteSource& src, const std::string& name) {
+  const Header h = parse_header(read_head(src), src.size(), name);
+  for (const Element& e : h.elements)
+    if (e.name == "vertex") return e.count;
+  return 0;
+}
+
 MeshSoup read_ply_soup(ByteSource& src, const std::string& name) {
   std::string head = read_head(src);
   const Header h = parse_header(head, src.size(), name);
