@@ -53,8 +53,8 @@ void check_options(const BuildOptions& o, const std::string& name) {
     throw InputError(name + ": the neighbour ring must be 1 (8 neighbours) or 2 (24)");
   if (o.grid < 2 || o.grid > 4096)
     throw InputError(name + ": grid must be in [2, 4096], got " + std::to_string(o.grid));
-  if (o.levels < 0 || o.levels > kMaxLevels)
-    throw InputError(name + ": levels must be in [1, 16] (0: automatic), got " + std::to_string(o.levels));
+  if (o.levels < kLevelsBySize || o.levels > kMaxLevels)
+    throw InputError(name + ": levels must be in [1, 16] (0: automatic, -1: by size), got " + std::to_string(o.levels));
   if (o.levels > 1 && !o.simplify)
     throw InputError(name + ": a hierarchy (levels > 1) is built by simplification");
   if (!std::isfinite(o.tile_size))
@@ -87,6 +87,13 @@ void fit_and_drop(BuildResult& r, const std::vector<OrientedPoint>& pieces,
 // A hierarchy: simplified (build_hierarchy), of o.levels levels, or as many as its rule
 // gives where o.levels is 0.
 bool hierarchical(const BuildOptions& o) { return o.simplify && o.levels != 1; }
+
+// The options with kLevelsBySize decided for a model of `vertices` (0: patches).
+BuildOptions levels_for(const BuildOptions& o, size_t vertices) {
+  BuildOptions out = o;
+  if (o.levels == kLevelsBySize) out.levels = o.simplify && vertices > kFlatMaxVertices ? 0 : 1;
+  return out;
+}
 
 // Hierarchical builds size the samples for the first step of the hierarchy, a few sample
 // spacings wide (dp_hierarchy.h), and cut it into tiles of about kTileSamples samples (or as
@@ -332,11 +339,14 @@ void check_mesh_memory(size_t vertices, const BuildOptions& o, const std::string
 
 // `read` makes the soup (from a file or from arrays), unrepaired.
 template <class ReadSoup>
-void build_mesh(ReadSoup&& read, const std::string& name, const BuildOptions& o, const ProgressFn& progress, BuildResult& r) {
+void build_mesh(ReadSoup&& read, const std::string& name, const BuildOptions& given, const ProgressFn& progress,
+                BuildResult& r) {
   StageClock clock(r.timings_ms);
   TriMesh mesh;
+  BuildOptions o = given;
   {
     MeshSoup soup = read();
+    o = levels_for(given, soup.points.size());
     check_mesh_memory(soup.points.size(), o, name);
     repair_soup(soup, name, r.mesh_report);
     if (build_mesh_in_tiles(soup, name, o, progress, clock, r)) return;
@@ -402,7 +412,7 @@ BuildResult build_from_file(ByteSource& src, const std::function<void()>& releas
     std::string storage;
     const std::string_view bytes = read_all(src, storage);
     if (ext == "bpt" || obj_has_freeform(bytes)) {
-      build_parametric(bytes, name, ext, options, progress, r);
+      build_parametric(bytes, name, ext, levels_for(options, 0), progress, r);
     } else {
       build_mesh([&] {
         MeshSoup soup = read_obj_soup(bytes, name);
@@ -412,7 +422,10 @@ BuildResult build_from_file(ByteSource& src, const std::function<void()>& releas
       }, name, options, progress, r);
     }
   } else if (ext == "ply" || ext == "off" || ext == "stl") {
-    if (ext == "ply") check_mesh_memory(ply_vertex_count(src, name), options, name);  // before the soup
+    if (ext == "ply") {  // before the soup
+      const size_t vertices = ply_vertex_count(src, name);
+      check_mesh_memory(vertices, levels_for(options, vertices), name);
+    }
     build_mesh([&] {
       MeshSoup soup = read_mesh_soup(src, name);
       release();

@@ -28,12 +28,20 @@ struct BuildOptions {
   int neighbour_ring = 1;         // initial N(p) on patches: 1 → the 8 grid neighbours, 2 → 24
   bool fit = false;               // fit_extents after simplification
   bool reference = false;         // also return the reference geometry (reference_geometry.h)
-  int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels; 0: automatic
+  int levels = 1;                 // > 1: a DP hierarchy (dp_hierarchy.h) of this many levels; 0: automatic;
+                                  // kLevelsBySize: flat up to kFlatMaxVertices, automatic above
   double tile_size = 0.0;         // hierarchies: the first step's tile side (dp_tiles.h); <= 0: auto_tile_size
   int workers = 0;                // hierarchies: threads building tiles; 0: the hardware's (resolve_workers)
   size_t node_dps = 0;            // hierarchies: DPs a node of the file holds, about; 0: kNodeTargetDps
   size_t memory_limit = 0;        // bytes a build may hold (a mesh needing more is refused); 0: memory_limit_bytes()
 };
+
+// levels = kLevelsBySize (the app's): a mesh of up to kFlatMaxVertices vertices is built flat,
+// a bigger one as a hierarchy with automatic levels. A flat build holds the whole mesh and its
+// cost grows as about n^1.75 (WebAssembly here: 13 s and 270 MB at 250k vertices, 204 s and
+// 1.77 GB at 1M); a hierarchy is built in tiles. Patches are built flat.
+constexpr int kLevelsBySize = -1;
+constexpr size_t kFlatMaxVertices = size_t(1) << 18;
 
 struct StageTiming {
   std::string stage;

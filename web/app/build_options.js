@@ -8,9 +8,13 @@ import { FLAG_SIZED_RECORDS } from '../../format/dp_constants.js';
 // on in the app: what it builds is what it shares (60% less than packed on the teapot).
 export const DEFAULT_BUILD = { eps: 0.02, delta: 0, grid: 70, curvature: 'quadric', simplify: true, fit: true, compress: true };
 
-/** Panel values → the core's build options (delta 0: the core's own default). */
+/**
+ * Panel values → the core's build options (delta 0: the core's own default). levels -1: a
+ * simplified mesh of more than 2^18 vertices is built as a hierarchy in tiles and drawn by
+ * level of detail, a smaller one flat (wasm/src/build_pipeline.h, kLevelsBySize).
+ */
 export function coreOptions(b = DEFAULT_BUILD) {
-  const o = { eps: b.eps, grid: b.grid, curvature: b.curvature, simplify: !!b.simplify, fit: !!b.fit };
+  const o = { eps: b.eps, grid: b.grid, curvature: b.curvature, simplify: !!b.simplify, fit: !!b.fit, levels: b.simplify ? -1 : 1 };
   if (b.compress) o.compress = true;
   if (b.delta > 0) o.delta = b.delta;
   return o;
