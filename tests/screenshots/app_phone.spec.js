@@ -8,15 +8,19 @@ import { test as base, expect } from '@playwright/test';
 import { createAppServer } from '../../server/app_server.js';
 
 // Nothing left to draw and nothing moving: the viewer idle, its canvas at twice its CSS
-// size, and neither changed over two looks 250 ms apart (opening the sheet resizes the
-// view while lil-gui's transition runs).
-function settle(page) {
+// size, no lil-gui transition running, and none of it changed over two looks 250 ms apart,
+// both after the action (opening the sheet resizes the view while lil-gui's transition
+// runs, and that starts a frame after the click: a key left from before the click let the
+// first look after it pass for settled).
+async function settle(page) {
+  await page.evaluate(() => { window.settleKey = null; });
   return page.waitForFunction(() => {
     const s = window.diffpoints.stats, c = document.querySelector('#viewport canvas');
     const key = `${s.draws}|${c.width}x${c.height}|${c.clientWidth}x${c.clientHeight}`;
     const same = window.settleKey === key;
     window.settleKey = key;
-    return same && s.idle && c.width === 2 * c.clientWidth && c.height === 2 * c.clientHeight;
+    return same && s.idle && !document.querySelector('.lil-transition') &&
+      c.width === 2 * c.clientWidth && c.height === 2 * c.clientHeight;
   }, null, { timeout: 60_000, polling: 250 });
 }
 
@@ -52,10 +56,10 @@ test('phone: the actions menu open', async ({ app }) => {
   await shot(app, 'phone-390x844-menu.png');
 });
 
-// The sheet's layout is what this shot checks; the view is masked too. Its frame, redrawn
-// after the resize, differed from the baseline in most of the teapot's pixels on the CI
-// machine while matching here run after run; so the view is checked by numbers instead:
-// it ends where the sheet begins, at twice its CSS size, and was drawn again at that size.
+// The sheet's layout is what this shot checks; the view is masked too. Its frame differed
+// from the baseline in most of the teapot's pixels on the CI machine (settle let the shot
+// go before the sheet had opened), so the view is checked by numbers instead: it ends
+// where the sheet begins, at twice its CSS size, and was drawn again at that size.
 test('phone: the panel open as a bottom sheet', async ({ app }) => {
   const drawsBefore = await app.evaluate(() => window.diffpoints.stats.draws);
   await app.click('#panel > .lil-title');
