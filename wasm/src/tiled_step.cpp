@@ -72,6 +72,7 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
   // candidates for mending (the ring DPs it kept that their own tile did not), so the DPs are
   // held about once, not once per copy: a big model's first steps hold millions.
   TileKept out;
+  bool mend = false;
   {
     std::vector<std::pair<uint32_t, std::pair<uint32_t, uint32_t>>> chosen;  // id, (tile, k)
     for (size_t t = 0; t < kept.size(); ++t) {
@@ -80,27 +81,27 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
         if (grid.tile_of(kept[t].dps[k].x) == t) chosen.push_back({kept[t].ids[k], {uint32_t(t), uint32_t(k)}});
     }
     std::sort(chosen.begin(), chosen.end());
-    out.ids.reserve(chosen.size());
-    for (const auto& c : chosen) out.ids.push_back(c.first);
+    mend = facts.tiles > 1 && bool(checks);
+    std::vector<uint32_t> union_ids;
+    union_ids.reserve(chosen.size());
+    for (const auto& c : chosen) union_ids.push_back(c.first);
+    std::vector<TileKept> candidates(kept.size());
+    size_t n_candidates = 0;
+    if (mend)
+      for (size_t t = 0; t < kept.size(); ++t)
+        for (size_t k = 0; k < kept[t].ids.size(); ++k)
+          if (!std::binary_search(union_ids.begin(), union_ids.end(), kept[t].ids[k])) {
+            candidates[t].ids.push_back(kept[t].ids[k]);
+            candidates[t].dps.push_back(kept[t].dps[k]);
+            ++n_candidates;
+          }
     // Room for every candidate too, so that the seams are merged in place below (a second
     // copy of the union was a big model's peak).
-    size_t n_candidates = 0;
-    for (const TileKept& tile : kept)
-      for (uint32_t id : tile.ids) n_candidates += !std::binary_search(out.ids.begin(), out.ids.end(), id);
+    out.ids = std::move(union_ids);
     out.ids.reserve(chosen.size() + n_candidates);
     out.dps.reserve(chosen.size() + n_candidates);
     for (const auto& [id, at] : chosen) out.dps.push_back(kept[at.first].dps[at.second]);
-  }
-  const bool mend = facts.tiles > 1 && bool(checks);
-  for (TileKept& tile : kept) {
-    TileKept candidates;
-    if (mend)
-      for (size_t k = 0; k < tile.ids.size(); ++k)
-        if (!std::binary_search(out.ids.begin(), out.ids.end(), tile.ids[k])) {
-          candidates.ids.push_back(tile.ids[k]);
-          candidates.dps.push_back(tile.dps[k]);
-        }
-    tile = std::move(candidates);
+    for (size_t t = 0; t < kept.size(); ++t) kept[t] = std::move(candidates[t]);
   }
   if (mend) {
     // Only the uncovered border samples are held: a model's border bands hold millions.
