@@ -60,9 +60,7 @@ test('a binary PLY over the window builds the same from slices as from its bytes
   const sliced = await callCore('build', src, 'bulky.ply', OPTIONS, undefined);
   assert.ok(src.reads.length >= 3, `${src.reads.length} reads`);
   assert.ok(Math.max(...src.reads) <= 4 << 20, `largest read ${Math.max(...src.reads)}`);
-  // every byte once, and the first 64 kB once more: the memory check reads the header first
-  assert.equal(src.reads[0], 65536);
-  assert.equal(src.reads.reduce((a, b) => a + b, 0), bytes.length + src.reads[0], 'every byte read once');
+  assert.equal(src.reads.reduce((a, b) => a + b, 0), bytes.length, 'every byte read once');
   assert.equal(JSON.parse(sliced.report).samples, 80 * 80);
   assert.ok(Buffer.from(sliced.file).equals(Buffer.from(whole.file)), 'the same .dp');
 });

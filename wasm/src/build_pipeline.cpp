@@ -422,12 +422,10 @@ BuildResult build_from_file(ByteSource& src, const std::function<void()>& releas
       }, name, options, progress, r);
     }
   } else if (ext == "ply" || ext == "off" || ext == "stl") {
-    if (ext == "ply") {  // before the soup
-      const size_t vertices = ply_vertex_count(src, name);
-      check_mesh_memory(vertices, levels_for(options, vertices), name);
-    }
     build_mesh([&] {
-      MeshSoup soup = read_mesh_soup(src, name);
+      MeshSoup soup = read_mesh_soup(src, name, [&](size_t vertices) {  // a PLY's, before its soup
+        check_mesh_memory(vertices, levels_for(options, vertices), name);
+      });
       release();
       return soup;
     }, name, options, progress, r);

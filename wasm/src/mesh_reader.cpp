@@ -173,7 +173,7 @@ TriMesh mesh_from_soup(MeshSoup soup, const std::string& name, MeshReadReport& r
   return mesh;
 }
 
-MeshSoup read_mesh_soup(ByteSource& src, const std::string& name) {
+MeshSoup read_mesh_soup(ByteSource& src, const std::string& name, const DeclaredVertices& declared) {
   const size_t base = name.find_last_of("/\\") + 1;  // npos + 1 == 0
   const size_t dot = name.find_last_of('.');
   std::string ext = dot == std::string::npos || dot < base ? "" : name.substr(dot + 1);
@@ -184,7 +184,7 @@ MeshSoup read_mesh_soup(ByteSource& src, const std::string& name) {
     throw InputError(name + ": unknown mesh format" + (ext.empty() ? "" : " '." + ext + "'") +
                      " (expected .obj, .ply, .off or .stl)");
   if (src.size() == 0) throw InputError(name + ": the file is empty");
-  if (!reader) return read_ply_soup(src, name);
+  if (!reader) return read_ply_soup(src, name, declared);
   std::string storage;
   return reader(read_all(src, storage), name);
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -80,10 +81,14 @@ inline void scale_colors_to_unit(std::vector<OpenMesh::Vec3f>& colors) {
     for (int i = 0; i < 3; ++i) c[i] = unit_channel(c[i] * s);
 }
 
+// Called with the vertex count a file's header declares, before the soup is allocated (a
+// build refuses what it cannot hold there); PLY headers say it.
+using DeclaredVertices = std::function<void(size_t vertices)>;
+
 // Each takes the whole file, or PLY's its source (byte_source.h), and its name (for
 // messages); each throws InputError.
 MeshSoup read_obj_soup(std::string_view bytes, const std::string& name);
-MeshSoup read_ply_soup(ByteSource& src, const std::string& name);
+MeshSoup read_ply_soup(ByteSource& src, const std::string& name, const DeclaredVertices& declared = {});
 MeshSoup read_off_soup(std::string_view bytes, const std::string& name);
 MeshSoup read_stl_soup(std::string_view bytes, const std::string& name);
 
@@ -104,11 +109,8 @@ TriMesh mesh_from_repaired_soup(const MeshSoup& soup, MeshReadReport& r,
 // The report's notes, one a repair that happened, then the soup's own.
 void note_repairs(const MeshSoup& soup, MeshReadReport& r);
 
-// The vertex count a PLY file's header declares (its header alone is read). Throws InputError.
-size_t ply_vertex_count(ByteSource& src, const std::string& name);
-
 // read_mesh's soup, unrepaired: the reader the extension of `name` picks. Throws InputError.
-MeshSoup read_mesh_soup(ByteSource& src, const std::string& name);
+MeshSoup read_mesh_soup(ByteSource& src, const std::string& name, const DeclaredVertices& declared = {});
 MeshSoup read_mesh_soup(std::string_view bytes, const std::string& name);
 // read_mesh_arrays' soup: the arrays welded by position, unrepaired. Throws InputError.
 MeshSoup read_mesh_arrays_soup(const std::vector<float>& position, const std::vector<uint32_t>& index,

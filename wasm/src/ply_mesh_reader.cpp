@@ -271,14 +271,7 @@ void add_strips(const std::vector<long long>& strip, MeshSoup& soup) {
 
 }  // namespace
 
-size_t ply_vertex_count(ByteSource& src, const std::string& name) {
-  const Header h = parse_header(read_head(src), src.size(), name);
-  for (const Element& e : h.elements)
-    if (e.name == "vertex") return e.count;
-  return 0;
-}
-
-MeshSoup read_ply_soup(ByteSource& src, const std::string& name) {
+MeshSoup read_ply_soup(ByteSource& src, const std::string& name, const DeclaredVertices& declared) {
   std::string head = read_head(src);
   const Header h = parse_header(head, src.size(), name);
   size_t n_points = 0;
@@ -286,6 +279,7 @@ MeshSoup read_ply_soup(ByteSource& src, const std::string& name) {
   for (const Element& e : h.elements)
     if (e.name == "vertex") { vertex = &e; n_points = e.count; }
   if (!vertex) throw InputError(name + ": PLY header has no vertex element");
+  if (declared) declared(n_points);
 
   // Roles of the vertex properties: 0..2 position, 3..5 colour, -1 ignored.
   std::vector<int> role(vertex->props.size(), -1);
