@@ -243,7 +243,7 @@ bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOpt
       if (is_used[v]) used.push_back(v);
   }
   auto point = [&](size_t k) {
-    const auto& p = soup.points[used[k]];
+    const OpenMesh::Vec3d p = soup.points[used[k]];
     return Vec3(p[0], p[1], p[2]);
   };
   Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);

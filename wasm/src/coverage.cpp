@@ -186,7 +186,7 @@ std::vector<OrientedPoint> dense_soup_samples(const MeshSoup& soup, bool flip, c
   for (size_t t = 0; 3 * t < soup.corners.size(); ++t) {
     std::array<Vec3, 3> c;
     for (int k = 0; k < 3; ++k) {
-      const auto& p = soup.points[soup.corners[3 * t + k]];
+      const OpenMesh::Vec3d p = soup.points[soup.corners[3 * t + k]];
       c[k] = Vec3(p[0], p[1], p[2]);
     }
     const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);

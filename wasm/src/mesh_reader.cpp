@@ -28,7 +28,7 @@ struct QuietOpenMesh {
 // Zero area up to rounding: the curvature stage divides by triangle areas and edge lengths.
 bool degenerate(const MeshSoup& s, const uint32_t* t) {
   if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
-  const OpenMesh::Vec3d &a = s.points[t[0]], &b = s.points[t[1]], &c = s.points[t[2]];
+  const OpenMesh::Vec3d a = s.points[t[0]], b = s.points[t[1]], c = s.points[t[2]];
   const double longest = std::max({(b - a).sqrnorm(), (c - b).sqrnorm(), (a - c).sqrnorm()});
   return cross(b - a, c - a).norm() <= 1e-12 * longest;
 }

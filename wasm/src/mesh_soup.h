@@ -18,8 +18,34 @@
 
 namespace dp {
 
+// A soup's positions, read back as doubles: stored as floats where the file stored floats
+// (a binary PLY of float32 x, y, z, as scans are), which loses nothing and halves them (a
+// 10M-vertex scan's 240 MB to 120 MB), as doubles otherwise.
+class SoupPoints {
+ public:
+  void store_floats(bool floats) { floats_ = floats; }
+  bool floats() const { return floats_; }
+  size_t size() const { return floats_ ? f_.size() : d_.size(); }
+  bool empty() const { return size() == 0; }
+  void reserve(size_t n) { floats_ ? f_.reserve(n) : d_.reserve(n); }
+  void push_back(const OpenMesh::Vec3d& p) {
+    if (floats_) f_.push_back(OpenMesh::Vec3f(float(p[0]), float(p[1]), float(p[2])));
+    else d_.push_back(p);
+  }
+  OpenMesh::Vec3d operator[](size_t i) const {
+    if (!floats_) return d_[i];
+    const OpenMesh::Vec3f& p = f_[i];
+    return OpenMesh::Vec3d(p[0], p[1], p[2]);
+  }
+
+ private:
+  bool floats_ = false;
+  std::vector<OpenMesh::Vec3f> f_;
+  std::vector<OpenMesh::Vec3d> d_;
+};
+
 struct MeshSoup {
-  std::vector<OpenMesh::Vec3d> points;
+  SoupPoints points;
   std::vector<OpenMesh::Vec3f> colors;  // empty, or one per point with components in [0, 1]
   std::vector<uint32_t> corners;        // three point indices per triangle
   size_t degenerate = 0;                // polygons of fewer than three corners, dropped here

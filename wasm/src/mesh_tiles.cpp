@@ -16,12 +16,12 @@ namespace dp {
 namespace {
 
 Vec3 point_of(const MeshSoup& soup, uint32_t v) {
-  const auto& p = soup.points[v];
+  const OpenMesh::Vec3d p = soup.points[v];
   return {p[0], p[1], p[2]};
 }
 
 // For each tile, ascending, the faces whose three corners lie within `reach` of its cube
-// (per axis): a counting sort over the tiles each face's box fits in.
+// (per axis): a counting sort over the tiles each face's box reaches.
 std::vector<std::vector<uint32_t>> tile_faces(const MeshSoup& soup, const TileGrid& grid, double reach) {
   const size_t n_faces = soup.corners.size() / 3;
   auto cell_range = [&](size_t f, int64_t lo_cell[3], int64_t hi_cell[3]) {
@@ -40,16 +40,20 @@ std::vector<std::vector<uint32_t>> tile_faces(const MeshSoup& soup, const TileGr
       hi_cell[a] = std::min<int64_t>(grid.cells[a] - 1, int64_t(last));
     }
   };
-  std::vector<std::vector<uint32_t>> out(grid.count());
-  for (size_t f = 0; f < n_faces; ++f) {
+  // Counted first, so that each list is allocated once at its size: a 10M-vertex model's
+  // lists hold some 26M entries, and growing them by doubling held up to twice that.
+  auto each_tile = [&](size_t f, auto&& visit) {
     int64_t lo[3], hi[3];
     cell_range(f, lo, hi);
     for (int64_t k = lo[2]; k <= hi[2]; ++k)
       for (int64_t j = lo[1]; j <= hi[1]; ++j)
-        for (int64_t i = lo[0]; i <= hi[0]; ++i)
-          out[size_t(i + grid.cells[0] * (j + grid.cells[1] * k))].push_back(uint32_t(f));
-  }
-  for (auto& faces : out) faces.shrink_to_fit();
+        for (int64_t i = lo[0]; i <= hi[0]; ++i) visit(size_t(i + grid.cells[0] * (j + grid.cells[1] * k)));
+  };
+  std::vector<size_t> count(grid.count(), 0);
+  for (size_t f = 0; f < n_faces; ++f) each_tile(f, [&](size_t t) { ++count[t]; });
+  std::vector<std::vector<uint32_t>> out(grid.count());
+  for (size_t t = 0; t < out.size(); ++t) out[t].reserve(count[t]);
+  for (size_t f = 0; f < n_faces; ++f) each_tile(f, [&](size_t t) { out[t].push_back(uint32_t(f)); });
   return out;
 }
 
@@ -82,6 +86,7 @@ TileOutcome build_tile(const MeshSoup& soup, const std::vector<uint32_t>& faces,
   std::sort(global.begin(), global.end());
   global.erase(std::unique(global.begin(), global.end()), global.end());
   MeshSoup part;
+  part.points.store_floats(soup.points.floats());
   part.points.reserve(global.size());
   for (uint32_t v : global) part.points.push_back(soup.points[v]);
   if (!soup.colors.empty())
@@ -104,6 +109,9 @@ TileOutcome build_tile(const MeshSoup& soup, const std::vector<uint32_t>& faces,
   // original stands for them), within the ring of its cube.
   std::vector<DifferentialPoint> dps;
   std::vector<uint32_t> vertices, ids;
+  dps.reserve(mesh.n_vertices());
+  vertices.reserve(mesh.n_vertices());
+  ids.reserve(mesh.n_vertices());
   for (auto vh : mesh.vertices()) {
     const uint32_t v = uint32_t(vh.idx());
     if (v >= global.size() || source[v] != v) continue;
@@ -120,7 +128,10 @@ TileOutcome build_tile(const MeshSoup& soup, const std::vector<uint32_t>& faces,
   out.kept.dps = std::move(dps);
   // Each step keeps a subset of the DPs the last one kept.
   auto keep = [&](const std::vector<uint32_t>& kept) {
+    // Sized exactly: every tile's kept DPs are held until the stitch, a big model's millions.
     TileKept next;
+    next.ids.reserve(kept.size());
+    next.dps.reserve(kept.size());
     size_t own = 0;
     for (uint32_t k : kept) {
       next.ids.push_back(out.kept.ids[k]);

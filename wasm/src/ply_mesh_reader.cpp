@@ -304,6 +304,10 @@ MeshSoup read_ply_soup(ByteSource& src, const std::string& name, const DeclaredV
   const bool colors = color_parts == 3;
 
   MeshSoup soup;
+  bool float_xyz = h.format != Format::ascii;
+  for (size_t i = 0; i < role.size(); ++i)
+    if (role[i] >= 0 && role[i] < 3) float_xyz = float_xyz && vertex->props[i].type == Type::f32;
+  soup.points.store_floats(float_xyz);
   soup.points.reserve(n_points);
   if (colors) soup.colors.reserve(n_points);
   for (const Element& e : h.elements)  // a triangle a face, as scans have: no doubling on the way

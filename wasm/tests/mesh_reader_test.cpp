@@ -210,25 +210,33 @@ class CountingSource final : public ByteSource {
   const std::string& bytes_;
 };
 
-// A grid of n × n vertices (doubles, so values land across window borders at odd offsets)
-// with a colour byte between x and z, and its quads as triangles in lists of uchar/int.
-std::string grid_ply(int n, const std::string& format) {
+// A grid of n × n vertices (doubles, so values land across window borders at odd offsets;
+// or the floats nearest them) with a colour byte between x and z, and its quads as triangles
+// in lists of uchar/int.
+std::string grid_ply(int n, const std::string& format, bool floats = false) {
   const bool ascii = format == "ascii";
-  std::string s = "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(n * n) +
-                  "\nproperty double x\nproperty uchar flags\nproperty double y\nproperty double z\nelement face " +
+  const std::string type = floats ? "float" : "double";
+  std::string s = "ply\nformat " + format + " 1.0\nelement vertex " + std::to_string(n * n) + "\nproperty " + type +
+                  " x\nproperty uchar flags\nproperty " + type + " y\nproperty " + type + " z\nelement face " +
                   std::to_string(2 * (n - 1) * (n - 1)) + "\nproperty list uchar int vertex_indices\nend_header\n";
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      const double x = i * 0.1 + 1e-9 * j, y = j * 0.1, z = std::sin(0.01 * i * j);
+      double x = i * 0.1 + 1e-9 * j, y = j * 0.1, z = std::sin(0.01 * i * j);
+      if (floats) {
+        x = float(x);
+        y = float(y);
+        z = float(z);
+      }
       if (ascii) {
         char line[96];
         std::snprintf(line, sizeof line, "%.17g 7 %.17g %.17g\n", x, y, z);
         s += line;
       } else {
-        put(s, x, false);
+        auto put_value = [&](double v) { floats ? put(s, float(v), false) : put(s, v, false); };
+        put_value(x);
         s += char(7);
-        put(s, y, false);
-        put(s, z, false);
+        put_value(y);
+        put_value(z);
       }
     }
   for (int j = 0; j + 1 < n; ++j)
@@ -259,7 +267,7 @@ TEST(MeshReaderPly, BinaryBodyReadThroughAWindow) {
   const MeshSoup b = read_mesh_soup(ascii, "grid.ply");
   ASSERT_EQ(a.points.size(), size_t(n) * n);
   ASSERT_EQ(a.points.size(), b.points.size());
-  EXPECT_TRUE(a.points == b.points);
+  for (size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << "point " << i;
   EXPECT_TRUE(a.corners == b.corners);
   EXPECT_EQ(a.corners.size(), size_t(6) * (n - 1) * (n - 1));
   // cut short in the second window: refused as truncated, with the item it stopped at
@@ -272,6 +280,28 @@ TEST(MeshReaderPly, BinaryBodyReadThroughAWindow) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("face "), std::string::npos) << e.what();
   }
+}
+
+// A binary PLY of float32 positions is held as floats (half the bytes of a scan's soup) and
+// reads back exactly the file's values; doubles and text stay doubles.
+TEST(MeshReaderPly, FloatPositionsHeldAsFloatsLosingNothing) {
+  const int n = 40;
+  const MeshSoup f = read_mesh_soup(grid_ply(n, "binary_little_endian", true), "f.ply");
+  const MeshSoup d = read_mesh_soup(grid_ply(n, "binary_little_endian", false), "d.ply");
+  const MeshSoup t = read_mesh_soup(grid_ply(n, "ascii", true), "t.ply");
+  EXPECT_TRUE(f.points.floats());
+  EXPECT_FALSE(d.points.floats());
+  EXPECT_FALSE(t.points.floats()) << "a text value may hold more digits than a float";
+  ASSERT_EQ(f.points.size(), size_t(n) * n);
+  size_t differ = 0;
+  for (size_t i = 0; i < f.points.size(); ++i) {
+    const OpenMesh::Vec3d p = d.points[i], q = f.points[i];
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(q[k], double(float(p[k])));
+      differ += q[k] != p[k];
+    }
+  }
+  EXPECT_GT(differ, 0u) << "the double grid holds values a float cannot";
 }
 
 // Eight vertices on the plane z = 0 in a zigzag; one strip of two triangles, a restart,
