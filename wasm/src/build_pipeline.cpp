@@ -408,20 +408,10 @@ BuildResult build_from_file(ByteSource& src, const std::function<void()>& releas
   r.eps = options.eps;
   r.node_dps = options.node_dps;
   const std::string ext = lower_extension(name);
-  if (ext == "bpt" || ext == "obj") {
+  if (ext == "bpt" || (ext == "obj" && obj_has_freeform(src))) {
     std::string storage;
-    const std::string_view bytes = read_all(src, storage);
-    if (ext == "bpt" || obj_has_freeform(bytes)) {
-      build_parametric(bytes, name, ext, levels_for(options, 0), progress, r);
-    } else {
-      build_mesh([&] {
-        MeshSoup soup = read_obj_soup(bytes, name);
-        std::string().swap(storage);
-        release();
-        return soup;
-      }, name, options, progress, r);
-    }
-  } else if (ext == "ply" || ext == "off" || ext == "stl") {
+    build_parametric(read_all(src, storage), name, ext, levels_for(options, 0), progress, r);
+  } else if (ext == "ply" || ext == "obj" || ext == "off" || ext == "stl") {
     build_mesh([&] {
       MeshSoup soup = read_mesh_soup(src, name, [&](size_t vertices) {  // a PLY's, before its soup
         check_mesh_memory(vertices, levels_for(options, vertices), name);

@@ -179,12 +179,13 @@ MeshSoup read_mesh_soup(ByteSource& src, const std::string& name, const Declared
   std::string ext = dot == std::string::npos || dot < base ? "" : name.substr(dot + 1);
   for (char& c : ext) c = char(std::tolower((unsigned char)c));
   MeshSoup (*reader)(std::string_view, const std::string&) =
-      ext == "obj" ? read_obj_soup : ext == "off" ? read_off_soup : ext == "stl" ? read_stl_soup : nullptr;
-  if (!reader && ext != "ply")
+      ext == "off" ? read_off_soup : ext == "stl" ? read_stl_soup : nullptr;
+  if (!reader && ext != "ply" && ext != "obj")
     throw InputError(name + ": unknown mesh format" + (ext.empty() ? "" : " '." + ext + "'") +
                      " (expected .obj, .ply, .off or .stl)");
   if (src.size() == 0) throw InputError(name + ": the file is empty");
-  if (!reader) return read_ply_soup(src, name, declared);
+  if (ext == "ply") return read_ply_soup(src, name, declared);
+  if (ext == "obj") return read_obj_soup(src, name);
   std::string storage;
   return reader(read_all(src, storage), name);
 }

@@ -111,9 +111,9 @@ inline void scale_colors_to_unit(std::vector<OpenMesh::Vec3f>& colors) {
 // build refuses what it cannot hold there); PLY headers say it.
 using DeclaredVertices = std::function<void(size_t vertices)>;
 
-// Each takes the whole file, or PLY's its source (byte_source.h), and its name (for
-// messages); each throws InputError.
-MeshSoup read_obj_soup(std::string_view bytes, const std::string& name);
+// Each takes the whole file, or PLY's and OBJ's its source (byte_source.h, read in slices),
+// and its name (for messages); each throws InputError.
+MeshSoup read_obj_soup(ByteSource& src, const std::string& name);
 MeshSoup read_ply_soup(ByteSource& src, const std::string& name, const DeclaredVertices& declared = {});
 MeshSoup read_off_soup(std::string_view bytes, const std::string& name);
 MeshSoup read_stl_soup(std::string_view bytes, const std::string& name);

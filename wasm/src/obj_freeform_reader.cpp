@@ -6,6 +6,7 @@
 #include <string>
 
 #include "input_error.h"
+#include "line_slices.h"
 #include "patch_readers.h"
 #include "text_scanner.h"
 
@@ -275,6 +276,12 @@ bool obj_has_freeform(std::string_view text) {
     pos = eol + 1;
   }
   return false;
+}
+
+bool obj_has_freeform(ByteSource& src) {
+  bool found = false;
+  for_each_line_slice(src, [&](std::string_view lines, size_t) { return !(found = obj_has_freeform(lines)); });
+  return found;
 }
 
 std::vector<NurbsSurface> read_obj_freeform(std::string_view text, const std::string& name) {

@@ -12,7 +12,9 @@ namespace dp {
 
 class TextScanner {
  public:
-  explicit TextScanner(std::string_view text) : p_(text.data()), end_(text.data() + text.size()) {}
+  // first_line: the number of the text's first line (a slice of a file, line_slices.h).
+  explicit TextScanner(std::string_view text, size_t first_line = 1)
+      : p_(text.data()), end_(text.data() + text.size()), line_(first_line) {}
 
   bool at_end() const { return p_ >= end_; }
   size_t remaining() const { return p_ < end_ ? size_t(end_ - p_) : 0; }

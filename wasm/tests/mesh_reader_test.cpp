@@ -327,6 +327,43 @@ std::string strip_ply(const std::string& format) {
   return s;
 }
 
+// A big OBJ comes through in slices of whole lines (never whole) and reads into the same
+// soup as from memory; an error in a later slice names its line in the file.
+TEST(MeshReaderObj, ReadInSlicesOfLines) {
+  std::string text;
+  const int n = 320;  // 102k vertices, 203k faces: about 5.5 MB
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) text += "v " + std::to_string(i * 0.01) + " " + std::to_string(j * 0.01) + " 0.5\n";
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i + 1;
+      text += "f " + std::to_string(a) + " " + std::to_string(a + 1) + " \\\n  " + std::to_string(a + n + 1) + " " +
+              std::to_string(a + n) + "\n";
+    }
+  ASSERT_GT(text.size(), size_t(5) << 20);
+  CountingSource src(text);
+  const MeshSoup a = read_mesh_soup(src, "grid.obj");
+  EXPECT_LE(src.largest, size_t(4) << 20);
+  EXPECT_EQ(src.total, text.size()) << "every byte read once";
+  const MeshSoup b = read_mesh_soup(std::string_view(text), "grid.obj");
+  ASSERT_EQ(a.points.size(), size_t(n) * n);
+  for (size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << "point " << i;
+  EXPECT_TRUE(a.corners == b.corners);
+  EXPECT_EQ(a.corners.size(), size_t(6) * (n - 1) * (n - 1));
+
+  const size_t lines = size_t(std::count(text.begin(), text.end(), '\n'));
+  const std::string bad = text + "v 1 2 x\n";
+  CountingSource bad_src(bad);
+  try {
+    read_mesh_soup(bad_src, "bad.obj");
+    ADD_FAILURE() << "a bad coordinate was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.obj: line " + std::to_string(lines + 1) + ": vertex coordinate"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MeshReaderPly, TristripsWithRestartAndDegenerateJoint) {
   for (const char* format : {"ascii", "binary_little_endian", "binary_big_endian"}) {
     MeshReadReport r;
