@@ -79,9 +79,11 @@ if(NOT EMSCRIPTEN)
 endif()
 
 if(EMSCRIPTEN)
+  # The heap grows 16 MB at a time: the default grows by a fifth (up to 96 MB) beyond what a
+  # big model's build asks for, memory the page holds and never uses.
   set(DP_WASM_LINK
-    --bind -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sMODULARIZE=1 -sEXPORT_NAME=createDpCore
-    -sFILESYSTEM=0 -sEXIT_RUNTIME=0 -O2)
+    --bind -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=4GB -sMEMORY_GROWTH_LINEAR_STEP=16MB -sMODULARIZE=1
+    -sEXPORT_NAME=createDpCore -sFILESYSTEM=0 -sEXIT_RUNTIME=0 -O2)
   # Browser: an ES module loaded by the module worker.
   add_executable(dpcore_web bindings/wasm_api.cpp)
   target_link_libraries(dpcore_web PRIVATE dpcore)

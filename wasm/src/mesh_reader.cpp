@@ -45,13 +45,15 @@ size_t drop_duplicates(size_t n_points, const std::vector<uint32_t>& corners, st
     if (a > b) std::swap(a, b);
     return std::array<uint32_t, 3>{a, b, c};
   };
+  // Filled from each bucket's end, so that `start` ends as the buckets' starts without a
+  // second array of them (a 10M-vertex scan's parse peaks here).
   std::vector<uint32_t> start(n_points + 1, 0);
   for (size_t t = 0; t < keep.size(); ++t)
-    if (keep[t]) ++start[sorted(t)[0] + 1];
+    if (keep[t]) ++start[sorted(t)[0]];
   for (size_t v = 0; v < n_points; ++v) start[v + 1] += start[v];
-  std::vector<uint32_t> fill(start.begin(), start.end() - 1), bucket(start[n_points]);
-  for (size_t t = 0; t < keep.size(); ++t)
-    if (keep[t]) bucket[fill[sorted(t)[0]]++] = uint32_t(t);
+  std::vector<uint32_t> bucket(start[n_points]);
+  for (size_t t = keep.size(); t-- > 0;)
+    if (keep[t]) bucket[--start[sorted(t)[0]]] = uint32_t(t);
   size_t dropped = 0;
   for (size_t v = 0; v < n_points; ++v) {
     const auto first = bucket.begin() + start[v], last = bucket.begin() + start[v + 1];
@@ -90,8 +92,7 @@ void repair_soup(MeshSoup& soup, const std::string& name, MeshReadReport& r) {
       for (int k = 0; k < 3; ++k) soup.corners[3 * kept + k] = soup.corners[3 * t + k];
       ++kept;
     }
-  soup.corners.resize(3 * kept);
-  soup.corners.shrink_to_fit();
+  soup.corners.resize(3 * kept);  // not shrunk: that would copy a scan's faces to drop a few
   soup.degenerate = 0;
   if (kept == 0)
     throw InputError(name + ": no usable faces (" + std::to_string(r.degenerate_faces) + " degenerate, " +
