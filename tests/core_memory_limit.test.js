@@ -15,9 +15,9 @@ const igea = readFileSync(path.join(models, 'igea.ply'));
 const bunny = readFileSync(path.join(models, 'stanford-bunny.obj'));
 
 test('a flat build over the limit is refused with what it and a hierarchy need', async () => {
-  // 134,345 vertices: about 148 MB flat, 22 MB as a hierarchy
+  // 134,345 vertices: about 148 MB flat, 17 MB as a hierarchy
   await assert.rejects(callCore('build', igea, 'igea.ply', { levels: 1, memoryLimit: 50e6 }, undefined),
-    /^Error: igea\.ply: a mesh of 134345 vertices needs about 148 MB to build as one flat level \(as a hierarchy, the default, about 22 MB\), more than the 50 MB this build may use$/);
+    /^Error: igea\.ply: a mesh of 134345 vertices needs about 148 MB to build as one flat level \(as a hierarchy, the default, about 17 MB\), more than the 50 MB this build may use$/);
   await assert.rejects(callCore('build', bunny, 'bunny.obj', { levels: 1, memoryLimit: 20e6 }, undefined),
     /bunny\.obj: a mesh of \d+ vertices needs about \d+ MB to build as one flat level/);
 });
@@ -26,7 +26,7 @@ test('a hierarchy within the limit builds; over it, it is refused too', async ()
   const r = await callCore('build', igea, 'igea.ply', { levels: 0, memoryLimit: 50e6 }, undefined);
   assert.ok(JSON.parse(r.report).dps > 0);
   await assert.rejects(callCore('build', igea, 'igea.ply', { levels: 0, memoryLimit: 10e6 }, undefined),
-    /^Error: igea\.ply: a mesh of 134345 vertices needs about 22 MB to build, more than the 10 MB this build may use$/);
+    /^Error: igea\.ply: a mesh of 134345 vertices needs about 17 MB to build, more than the 10 MB this build may use$/);
 });
 
 test('levels -1 (the app\'s): a small mesh flat, one over 2^18 vertices a hierarchy in tiles', async () => {

@@ -74,34 +74,43 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
   TileKept out;
   bool mend = false;
   {
-    std::vector<std::pair<uint32_t, std::pair<uint32_t, uint32_t>>> chosen;  // id, (tile, k)
+    auto own = [&](size_t t, size_t k) { return grid.tile_of(kept[t].dps[k].x) == t; };
+    size_t n_own = 0;
     for (size_t t = 0; t < kept.size(); ++t) {
       facts.tiles += !kept[t].ids.empty();
-      for (size_t k = 0; k < kept[t].ids.size(); ++k)
-        if (grid.tile_of(kept[t].dps[k].x) == t) chosen.push_back({kept[t].ids[k], {uint32_t(t), uint32_t(k)}});
+      for (size_t k = 0; k < kept[t].ids.size(); ++k) n_own += own(t, k);
     }
+    std::vector<std::pair<uint32_t, std::pair<uint32_t, uint32_t>>> chosen;  // id, (tile, k)
+    chosen.reserve(n_own);
+    for (size_t t = 0; t < kept.size(); ++t)
+      for (size_t k = 0; k < kept[t].ids.size(); ++k)
+        if (own(t, k)) chosen.push_back({kept[t].ids[k], {uint32_t(t), uint32_t(k)}});
     std::sort(chosen.begin(), chosen.end());
     mend = facts.tiles > 1 && bool(checks);
-    std::vector<uint32_t> union_ids;
-    union_ids.reserve(chosen.size());
-    for (const auto& c : chosen) union_ids.push_back(c.first);
-    std::vector<TileKept> candidates(kept.size());
-    size_t n_candidates = 0;
-    if (mend)
-      for (size_t t = 0; t < kept.size(); ++t)
-        for (size_t k = 0; k < kept[t].ids.size(); ++k)
-          if (!std::binary_search(union_ids.begin(), union_ids.end(), kept[t].ids[k])) {
-            candidates[t].ids.push_back(kept[t].ids[k]);
-            candidates[t].dps.push_back(kept[t].dps[k]);
-            ++n_candidates;
-          }
-    // Room for every candidate too, so that the seams are merged in place below (a second
-    // copy of the union was a big model's peak).
-    out.ids = std::move(union_ids);
-    out.ids.reserve(chosen.size() + n_candidates);
-    out.dps.reserve(chosen.size() + n_candidates);
-    for (const auto& [id, at] : chosen) out.dps.push_back(kept[at.first].dps[at.second]);
-    for (size_t t = 0; t < kept.size(); ++t) kept[t] = std::move(candidates[t]);
+    // Room for a few seams' worth of DPs taken back, so that they are merged in place below:
+    // a second copy of the union, or room for every candidate, was a big model's peak.
+    const size_t room = chosen.size() + chosen.size() / 64 + 64;
+    out.ids.reserve(room);
+    out.dps.reserve(room);
+    for (const auto& [id, at] : chosen) {
+      out.ids.push_back(id);
+      out.dps.push_back(kept[at.first].dps[at.second]);
+    }
+    // The candidates, moved to the front of their tile's lists, the rest freed tile by tile
+    // (never every tile's candidates copied beside every tile's DPs).
+    for (size_t t = 0; t < kept.size(); ++t) {
+      size_t w = 0;
+      for (size_t k = 0; mend && k < kept[t].ids.size(); ++k)
+        if (!std::binary_search(out.ids.begin(), out.ids.end(), kept[t].ids[k])) {
+          kept[t].ids[w] = kept[t].ids[k];
+          kept[t].dps[w] = kept[t].dps[k];
+          ++w;
+        }
+      kept[t].ids.resize(w);
+      kept[t].dps.resize(w);
+      kept[t].ids.shrink_to_fit();
+      kept[t].dps.shrink_to_fit();
+    }
   }
   if (mend) {
     // Only the uncovered border samples are held: a model's border bands hold millions.
@@ -126,6 +135,8 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
     facts.seam_added = taken.size();
     // Merged from the back, in the room reserved above (taken are candidates: never in out).
     size_t i = out.ids.size(), w = out.ids.size() + taken.size(), t = taken.size();
+    out.ids.reserve(w);  // more than the room: a copy, once
+    out.dps.reserve(w);
     out.ids.resize(w);
     out.dps.resize(w);
     while (t > 0) {
