@@ -3,7 +3,7 @@
 // with the node core from a file source (read as `diffpoints build` reads it) and prints the
 // heap each time a stage starts or the heap grows (it only grows, so the last line of a stage
 // is that stage's high-water mark), then the report's peak_memory_bytes and each step's DPs.
-//   node bench/heap_by_stage.js MODEL [--levels N] [--workers N] [--eps E]
+//   node bench/heap_by_stage.js MODEL [--levels N] [--workers N] [--eps E] [--tile-size S]
 // MODEL: e.g. bench/out/scale/torus-10000000.ply (bench/make_scale_models.js, via scale.js).
 import path from 'node:path';
 import { parseArgs } from 'node:util';
@@ -16,10 +16,11 @@ const { values, positionals } = parseArgs({
     levels: { type: 'string', default: '4' },
     workers: { type: 'string', default: '2' },
     eps: { type: 'string', default: '0.02' },
+    'tile-size': { type: 'string' },
   },
 });
 if (positionals.length !== 1) {
-  console.error('usage: node bench/heap_by_stage.js MODEL [--levels N] [--workers N] [--eps E]');
+  console.error('usage: node bench/heap_by_stage.js MODEL [--levels N] [--workers N] [--eps E] [--tile-size S]');
   process.exit(2);
 }
 const file = positionals[0];
@@ -29,7 +30,8 @@ const t0 = performance.now();
 let last = '';
 console.log('| s | stage | done/total | heap MiB |\n|---:|---|---:|---:|');
 const result = core.build(await openInputSource(file), path.basename(file),
-  { eps: Number(values.eps), levels: Number(values.levels), workers: Number(values.workers) },
+  { eps: Number(values.eps), levels: Number(values.levels), workers: Number(values.workers),
+    ...(values['tile-size'] ? { tileSize: Number(values['tile-size']) } : {}) },
   (stage, done, total) => {
     const key = `${stage} ${mib()}`;
     if (key === last) return;
