@@ -318,11 +318,11 @@ bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOpt
 }
 
 // What a mesh build of n vertices holds at its peak, measured on the jittered tori in
-// WebAssembly (bench/scale.js): about 120 bytes a vertex as a hierarchy built in tiles
-// (1,049 MB at 10M vertices of float positions, which a double soup raises by 12 a vertex),
-// 1.1 kB as one flat level, whose whole mesh is held (270 MB at 250k, --levels 1). A model
-// that cannot fit is refused before its big allocations, with what it needs, rather than
-// failing an hour in.
+// WebAssembly (bench/heap_by_stage.js, bench/scale.js): about 120 bytes a vertex as a
+// hierarchy built in tiles (1,048 MB at 10M vertices of float positions, which a double
+// soup raises by 12 a vertex), 1.1 kB as one flat level, whose whole mesh is held (270 MB at
+// 250k, --levels 1). A model that cannot fit is refused before its big allocations, with
+// what it needs, rather than failing an hour in.
 constexpr double kTiledBytesPerVertex = 120.0, kFlatBytesPerVertex = 1100.0;
 
 std::string megabytes(double bytes) { return std::to_string(int64_t(std::ceil(bytes / 1e6))) + " MB"; }

@@ -46,7 +46,7 @@ size_t drop_duplicates(size_t n_points, const std::vector<uint32_t>& corners, st
     return std::array<uint32_t, 3>{a, b, c};
   };
   // Filled from each bucket's end, so that `start` ends as the buckets' starts without a
-  // second array of them (a 10M-vertex scan's parse peaks here).
+  // second array of them (after the soup, these arrays are the parse's largest).
   std::vector<uint32_t> start(n_points + 1, 0);
   for (size_t t = 0; t < keep.size(); ++t)
     if (keep[t]) ++start[sorted(t)[0]];

@@ -40,8 +40,8 @@ std::vector<std::vector<uint32_t>> tile_faces(const MeshSoup& soup, const TileGr
       hi_cell[a] = std::min<int64_t>(grid.cells[a] - 1, int64_t(last));
     }
   };
-  // Counted first, so that each list is allocated once at its size: a 10M-vertex model's
-  // lists hold some 26M entries, and growing them by doubling held up to twice that.
+  // Counted first, so that each list is allocated once at its size: the lists hold more
+  // entries than the model has faces, and growing them by doubling held up to twice that.
   auto each_tile = [&](size_t f, auto&& visit) {
     int64_t lo[3], hi[3];
     cell_range(f, lo, hi);

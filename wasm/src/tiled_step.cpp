@@ -99,8 +99,12 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
     // The candidates, moved to the front of their tile's lists, the rest freed tile by tile
     // (never every tile's candidates copied beside every tile's DPs).
     for (size_t t = 0; t < kept.size(); ++t) {
+      if (!mend) {
+        kept[t] = TileKept{};
+        continue;
+      }
       size_t w = 0;
-      for (size_t k = 0; mend && k < kept[t].ids.size(); ++k)
+      for (size_t k = 0; k < kept[t].ids.size(); ++k)
         if (!std::binary_search(out.ids.begin(), out.ids.end(), kept[t].ids[k])) {
           kept[t].ids[w] = kept[t].ids[k];
           kept[t].dps[w] = kept[t].dps[k];
