@@ -21,7 +21,7 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const under = (...dirs) => (rel) => dirs.some((dir) => rel.startsWith(dir));
 const only = (...files) => (rel) => files.includes(rel);
 // The core as the browser loads it (web/core_worker.js): not CMake's files, nor libdpcore.a.
-const CORE_FILE = /^dpcore_\w+\.(?:mjs|wasm)$/;
+const CORE_FILE = /^dpcore_\w+\.(?:mjs|wasm|worker\.js)$/;
 
 export const APP_MOUNTS = [
   // The import map of web/index.html: `three` (build/three.module.js and the chunk it
@@ -96,6 +96,11 @@ export function createAppServer({ store = null, maxUploadBytes = DEFAULT_MAX_UPL
   }
 
   function handle(req, res) {
+    // Cross-origin isolation (COOP and COEP): it gives the app SharedArrayBuffer, hence the
+    // core's threaded flavour, whose pool of workers builds a model's tiles in parallel
+    // (web/core_worker.js). Everything the app loads is served from here.
+    res.setHeader('Cross-Origin-Opener-Policy', 'same-origin');
+    res.setHeader('Cross-Origin-Embedder-Policy', 'require-corp');
     route(req, res).catch((e) => {
       process.stderr.write(`diffpoints serve: ${req.method} ${req.url}: ${e && e.stack ? e.stack : e}\n`);
       if (res.headersSent) res.destroy();

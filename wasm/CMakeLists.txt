@@ -97,8 +97,7 @@ if(EMSCRIPTEN)
   # over one shared memory, so the tiles run the same C++ as natively and the output cannot
   # depend on the number of workers. The pool is made when the module loads (a build blocks
   # the main thread, which then cannot start a worker), max(2, CPUs) of them, the most
-  # resolve_workers (tile_pool.cpp) hands out; the browser flavour stays
-  # without threads (no SharedArrayBuffer, so no cross-origin isolation needed).
+  # resolve_workers (tile_pool.cpp) hands out.
   dp_core_library(dpcore_mt openmesh_core_mt ${DP_WASM_MT_FLAGS})
   # The pool's worker script is dpcore_node.worker.js, CommonJS; the repository's package.json
   # says "type": "module", which would make node read it as an ES module.
@@ -109,7 +108,16 @@ if(EMSCRIPTEN)
   target_link_options(dpcore_node PRIVATE ${DP_WASM_LINK} ${DP_WASM_MT_FLAGS} -sENVIRONMENT=node,worker
     "-sPTHREAD_POOL_SIZE=Math.max(2,require('os').cpus().length)"
     -sNODEJS_CATCH_EXIT=0 -sNODEJS_CATCH_REJECTION=0)
-  set_target_properties(dpcore_web PROPERTIES SUFFIX ".mjs")
+  # The browser's threaded flavour, for a cross-origin isolated page (the app's server sends
+  # COOP and COEP, server/app_server.js): the same pool as the CLI's, one Web Worker a
+  # thread, navigator.hardwareConcurrency of them (at least 2), made when the module loads.
+  # web/core_worker.js loads it where SharedArrayBuffer exists, else dpcore_web.
+  add_executable(dpcore_web_mt bindings/wasm_api.cpp)
+  target_link_libraries(dpcore_web_mt PRIVATE dpcore_mt)
+  target_compile_options(dpcore_web_mt PRIVATE ${DP_WASM_MT_FLAGS})
+  target_link_options(dpcore_web_mt PRIVATE ${DP_WASM_LINK} ${DP_WASM_MT_FLAGS} -sEXPORT_ES6=1 -sENVIRONMENT=web,worker
+    "-sPTHREAD_POOL_SIZE=Math.max(2,navigator.hardwareConcurrency||2)")
+  set_target_properties(dpcore_web dpcore_web_mt PROPERTIES SUFFIX ".mjs")
   set_target_properties(dpcore_node PROPERTIES SUFFIX ".cjs")
 else()
   # Native command-line tools (benchmarks): one executable per tools/*.cpp.

@@ -326,7 +326,9 @@ async function buildModel(input, { keepView = false } = {}) {
     out = await core.build(handed, input.coreName ?? input.name, options, (stage, done, total) => {
       if (gen !== generation) return;
       if (hook.progressLog.length < 1000) hook.progressLog.push([stage, done, total]);
-      setBusy(stage, done, total, { stages: stage, cancel: () => core.cancel() });
+      const step = /^simplify_step_(\d+)$/.exec(stage);
+      const label = step ? `simplification step ${+step[1] + 1}, tiles on ${core.threads} worker${core.threads > 1 ? 's' : ''}` : stage;
+      setBusy(label, done, total, { stages: stage, cancel: () => core.cancel() });
     });
   } catch (e) {
     buildsInFlight--;
@@ -504,6 +506,7 @@ window.diffpoints = {
       idle: viewer.idle && !hook.busy, errors: [...errorLog], lastShare: hook.lastShare ?? null,
       progressLog: hook.progressLog ?? [], upChoice: hook.upChoice ?? null,
       error: $('message').classList.contains('error') ? $('message').textContent : null,
+      buildReport: current.report,
     };
   },
   viewState,

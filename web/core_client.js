@@ -18,7 +18,10 @@ export class CoreClient {
   }
 
   receive(data) {
-    if (data.type === 'ready') return this.readyHandlers.resolve(data.version);
+    if (data.type === 'ready') {
+      this.threads = data.threads ?? 1; // the core's pool: what builds a model's tiles
+      return this.readyHandlers.resolve(data.version);
+    }
     if (data.fatal && data.id === undefined) return this.fail(data.message);
     const request = this.pending.get(data.id);
     if (!request) return;

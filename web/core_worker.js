@@ -5,16 +5,20 @@
 //    | {id, type: 'reference', bytes, name}        the model's reference geometry alone
 //    | {id, type: 'kthNeighbourDistances', position, k}   the splat radii
 //    | {id, type: 'inspect', bytes, name, points}
-// out: {id, type: 'ready', version} | {id, type: 'progress', stage, done, total}
+// out: {id, type: 'ready', version, threads} | {id, type: 'progress', stage, done, total}
 //    | {id, type: 'done', ...result} | {id, type: 'error', message, fatal}
 // Results' typed arrays (the .dp file, the reference geometry, the distances) are
 // transferred, not copied: each crosses from the core to the page once.
-import createDpCore from '/wasm/dpcore_web.mjs';
-
-const corePromise = createDpCore({ print: () => {}, printErr: () => {} });
+// A cross-origin isolated page (the app's own server, server/app_server.js) has
+// SharedArrayBuffer: there the core is the threaded flavour, whose pool of workers (one a
+// logical core) builds a model's tiles in parallel; elsewhere the tiles are built one after
+// another. Either gives the same bytes.
+const threaded = self.crossOriginIsolated === true;
+const corePromise = import(threaded ? '/wasm/dpcore_web_mt.mjs' : '/wasm/dpcore_web.mjs')
+  .then(({ default: createDpCore }) => createDpCore({ print: () => {}, printErr: () => {} }));
 
 corePromise.then(
-  (core) => postMessage({ type: 'ready', version: core.version() }),
+  (core) => postMessage({ type: 'ready', version: core.version(), threads: threaded ? Math.max(2, navigator.hardwareConcurrency || 2) : 1 }),
   (e) => postMessage({ type: 'error', message: `the WebAssembly core failed to load: ${e}`, fatal: true }),
 );
 

@@ -10,9 +10,10 @@
 
 namespace dp {
 
-// A WebAssembly build without threads (the browser's core: no SharedArrayBuffer needed)
-// runs every job on the calling thread. One with threads (the node CLI's) has a pool of
-// max(2, CPUs) workers made when it loads (wasm/CMakeLists.txt, PTHREAD_POOL_SIZE): a thread
+// A WebAssembly build without threads (the browser's core where the page is not cross-origin
+// isolated) runs every job on the calling thread. One with threads (the node CLI's, the
+// isolated page's) has a pool of max(2, CPUs) workers made when it loads
+// (wasm/CMakeLists.txt, PTHREAD_POOL_SIZE): a thread
 // beyond the pool would wait for the blocked main thread to start it, so no more are used.
 #if defined(__EMSCRIPTEN__) && !defined(__EMSCRIPTEN_PTHREADS__)
 constexpr bool kThreads = false;

@@ -35,7 +35,8 @@ export function setBusy(stage, done, total, { stages = false, cancel = null } = 
   list.hidden = !stages;
   if (stages && list.dataset.current !== stages) {
     list.dataset.current = stages;
-    const key = STAGE_ALIASES[stages] ?? stages;
+    // simplify_step_K: a hierarchy's step K, built in tiles
+    const key = STAGE_ALIASES[stages] ?? (stages.startsWith('simplify_step_') ? 'simplify' : stages);
     const at = STAGES.findIndex(([k]) => k === key);
     list.replaceChildren(...STAGES.map(([k, label], i) => {
       const li = document.createElement('li');
