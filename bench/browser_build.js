@@ -8,7 +8,7 @@
 //   node bench/browser_build.js [--runs 1] [--only pool|one] [model ...]
 //   (models: file names in tests/fixtures/models, or paths; default igea.ply and the 1M
 //   torus of bench/make_scale_models.js, bench/out/scale/torus-1000000.ply, if made)
-import { existsSync, readFileSync } from 'node:fs';
+import { existsSync } from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -32,9 +32,6 @@ async function measure(browser, base, file, isolated) {
   const page = await browser.newPage({ viewport: { width: 900, height: 540 } });
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  const name = path.basename(file);
-  // The file as a Blob of the page's, read in slices by the core worker as a dropped File is.
-  await page.route(`**/__bench/${name}`, (r) => r.fulfill({ status: 200, path: file }));
   if (!isolated) {
     await page.route(base, async (r) => {
       const response = await r.fetch();
@@ -47,17 +44,18 @@ async function measure(browser, base, file, isolated) {
   await page.goto(base);
   await page.waitForFunction(() => window.diffpoints?.stats.loads >= 1 && window.diffpoints.stats.idle, null, { timeout: 120000, polling: 50 });
   const threads = await page.evaluate(() => window.diffpoints.core.threads);
-  await page.evaluate(async (n) => { window.benchFile = new File([await (await fetch(`/__bench/${n}`)).blob()], n); }, name);
-  const t = await page.evaluate(async () => {
-    const wait = (ok) => new Promise((resolve) => { const tick = () => (ok() ? resolve() : setTimeout(tick, 50)); tick(); });
-    const d = window.diffpoints;
-    const t0 = performance.now();
-    d.openFiles([window.benchFile]);
-    await wait(() => (d.stats.loads >= 2 || d.stats.error) && d.stats.idle);
-    return { wall: d.stats.firstFrame ? d.stats.firstFrame.at - t0 : NaN, report: d.stats.buildReport, error: d.stats.error, bytes: d.stats.bytes };
-  });
+  // Chosen in the page's file input, as a user opens a model: a File backed by the disk,
+  // which the core worker reads in slices.
+  const t0 = await page.evaluate(() => performance.now());
+  await page.setInputFiles('#file-input', file);
+  await page.waitForFunction(() => (window.diffpoints.stats.loads >= 2 || window.diffpoints.stats.error) && window.diffpoints.stats.idle,
+    null, { timeout: 0, polling: 200 });
+  const t = await page.evaluate((t0) => {
+    const s = window.diffpoints.stats;
+    return { wall: s.firstFrame ? s.firstFrame.at - t0 : NaN, report: s.buildReport, error: s.error, bytes: s.bytes };
+  }, t0);
   await page.close();
-  if (t.error || errors.length) throw new Error(`${name}: ${t.error ?? errors[0]}`);
+  if (t.error || errors.length) throw new Error(`${path.basename(file)}: ${t.error ?? errors[0]}`);
   return { ...t, threads };
 }
 
