@@ -38,3 +38,20 @@ test('an isolated page builds tiles on a pool of workers, into the bytes of one'
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('where the threaded core cannot load, the plain one builds the tiles one after another', async () => {
+  const { page } = await openPage(f.browser, null);
+  await page.route('**/wasm/dpcore_web_mt.mjs', (route) => route.fulfill({ status: 404, body: 'not here' }));
+  await page.goto(f.srv.base);
+  const s = await waitLoaded(page, 1);
+  assert.equal(s.error, null);
+  assert.equal(await page.evaluate(() => self.crossOriginIsolated), true);
+  assert.equal(await page.evaluate(() => window.diffpoints.core.threads), 1);
+  const report = await page.evaluate(async ({ b64, options }) => {
+    const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+    return (await window.diffpoints.core.build(bytes, 'torus.ply', options, () => {})).report;
+  }, { b64: Buffer.from(torus).toString('base64'), options });
+  assert.equal(report.workers, 1);
+  assert.ok(report.hierarchy.steps[0].tiles > 8);
+  await page.close();
+});

@@ -11,14 +11,18 @@
 // transferred, not copied: each crosses from the core to the page once.
 // A cross-origin isolated page (the app's own server, server/app_server.js) has
 // SharedArrayBuffer: there the core is the threaded flavour, whose pool of workers (one a
-// logical core) builds a model's tiles in parallel; elsewhere the tiles are built one after
-// another. Either gives the same bytes.
-const threaded = self.crossOriginIsolated === true;
-const corePromise = import(threaded ? '/wasm/dpcore_web_mt.mjs' : '/wasm/dpcore_web.mjs')
-  .then(({ default: createDpCore }) => createDpCore({ print: () => {}, printErr: () => {} }));
+// logical core) builds a model's tiles in parallel; elsewhere, or where the threaded core
+// cannot load (its shared memory reserves WebAssembly's 4 GB of address space up front, more
+// than a 32-bit browser has), the plain core builds the tiles one after another. Either gives
+// the same bytes.
+const load = (url) => import(url).then(({ default: createDpCore }) => createDpCore({ print: () => {}, printErr: () => {} }));
+const plain = () => load('/wasm/dpcore_web.mjs').then((core) => ({ core, threads: 1 }));
+const corePromise = self.crossOriginIsolated === true
+  ? load('/wasm/dpcore_web_mt.mjs').then((core) => ({ core, threads: Math.max(2, navigator.hardwareConcurrency || 2) }), plain)
+  : plain();
 
 corePromise.then(
-  (core) => postMessage({ type: 'ready', version: core.version(), threads: threaded ? Math.max(2, navigator.hardwareConcurrency || 2) : 1 }),
+  ({ core, threads }) => postMessage({ type: 'ready', version: core.version(), threads }),
   (e) => postMessage({ type: 'error', message: `the WebAssembly core failed to load: ${e}`, fatal: true }),
 );
 
@@ -42,7 +46,7 @@ onmessage = async ({ data }) => {
   const { id } = data;
   let core;
   try {
-    core = await corePromise;
+    ({ core } = await corePromise);
   } catch {
     return;
   }
