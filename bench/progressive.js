@@ -7,8 +7,10 @@
 // (with the whole model: nothing is drawn before every coarsest node is in), from the
 // node table: the byte where the last coarsest node ends.
 //
+// Each held frame is written to bench/out/progressive/<model>-<percent>.png.
 //   node bench/progressive.js [--models teapot,bunny] [--levels N] [--mbit 10]
-import { readFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { PNG } from 'pngjs';
 import path from 'node:path';
 import { parseArgs } from 'node:util';
 import { holesIn, innerMask, launchBrowser, models as modelDir, openPage, snapshot, startServer, waitLoaded, BACKGROUND } from '../tests/app_helpers.js';
@@ -54,7 +56,10 @@ for (const name of values.models.split(',')) {
     const shots = await held(browser, srv, gate, file);
     const ref = shots[shots.length - 1].img;
     const mask = innerMask(ref, 2);
+    const pngDir = path.join(path.dirname(new URL(import.meta.url).pathname), 'out', 'progressive');
+    mkdirSync(pngDir, { recursive: true });
     for (const { f, stats, img } of shots) {
+      writeFileSync(path.join(pngDir, `${name}-${(100 * f).toFixed(0)}.png`), PNG.sync.write(img));
       const holes = holesIn(img, mask);
       const e = pixelError(img, ref, BACKGROUND);
       rows.push([name, `${(100 * f).toFixed(0)}%`, stats.lod?.bytesLoaded ?? 0, Number.isFinite(e.psnr) ? e.psnr.toFixed(2) : 'ref', holes, stats.lod?.drawn ?? 0, (stats.lod?.levels ?? []).join(',')]);
