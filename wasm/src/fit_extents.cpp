@@ -229,6 +229,24 @@ FitReport fit_extents(std::vector<DifferentialPoint>& dps, const std::vector<Ori
     assign(lost);
     apply();
   }
+  // What the rounds could not mend (a coarse level's wide rectangle, moved to the centre of
+  // its pieces on its quadric, can tilt away from them all): a check sample no fitted DP
+  // covers, though a bound did, gives that bound's DP its rectangle back, so the fit never
+  // opens a hole (an open border's overrun, a disc not held, is no hole).
+  std::vector<size_t> restore;
+  {
+    const CoverTest test(dps);
+    for (const OrientedPoint& y : check)
+      if (!test.covered(y))
+        if (const size_t i = index.deepest_cover(y); i != kNone) restore.push_back(i);
+  }
+  std::sort(restore.begin(), restore.end());
+  restore.erase(std::unique(restore.begin(), restore.end()), restore.end());
+  for (size_t i : restore) {
+    dps[i] = bounds[i];
+    report.used[i] = true;
+  }
+  report.restored = restore.size();
   for (size_t i = 0; i < dps.size(); ++i) report.unused += !report.used[i];
   return report;
 }

@@ -12,6 +12,7 @@ struct FitReport {
   size_t uncovered = 0;   // pieces no DP covers (left as they were: holes before the fit)
   size_t unused = 0;      // DPs that received no piece (their rectangles become empty)
   size_t repaired = 0;    // check samples that lost their cover and were handed out again
+  size_t restored = 0;    // DPs given back their rectangle: the rounds left a sample of theirs uncovered
   std::vector<bool> used; // per DP: received at least one piece
 };
 
@@ -25,7 +26,8 @@ struct FitReport {
 // pieces' distance from τ_p. An off-centre rectangle (a DP on an open border) moves its DP
 // to the rectangle's centre on the DP's osculating quadric (fit_extents.cpp). A piece's disc may overrun its DP's bound; so the check
 // samples (a finer set) that the fit left uncovered, though a bound covered them, are
-// handed out the same way, until none is left (at most a few rounds).
+// handed out the same way, until none is left (at most a few rounds); where one still is,
+// the DP that covered it before the fit gets its rectangle back.
 // The pieces stay covered, while the rectangles stop reaching over creases, open
 // boundaries and silhouettes they were sized for only by the error bounds. Shrunk DPs
 // are marked explicit_size (the file stores their size).
