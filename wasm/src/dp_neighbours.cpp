@@ -138,7 +138,7 @@ std::vector<std::vector<uint32_t>> overlap_neighbours(const std::vector<Differen
     for (uint32_t q : near) {
       if (q == p || reach[q] > reach[p] || (reach[q] == reach[p] && q < p)) continue;
       const DifferentialPoint& dq = dps[q];
-      if (dq.src.patch != dps[p].src.patch || !(dq.frame.n.dot(dps[p].frame.n) > 0.0)) continue;
+      if (!(dq.frame.n.dot(dps[p].frame.n) > 0.0)) continue;
       if ((dq.x - dps[p].x).norm() > reach[p] + reach[q] || !overlaps(rp, TangentRect(dq))) continue;
       out[p].push_back(q);
       out[q].push_back(p);

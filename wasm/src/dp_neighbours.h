@@ -27,9 +27,12 @@ std::vector<std::vector<uint32_t>> mesh_neighbours(const std::vector<Differentia
 // Any DP set (a level of the hierarchy, dp_hierarchy.h): p and q are neighbours where their
 // centres lie within hypot(a_p, b_p) + hypot(a_q, b_q) of each other (no closer pair of
 // rectangles can miss), their normals face the same side (n_p·n_q > 0: the two sides of a
-// thin part never stand in for each other), they come from the same patch (parametric
-// DPs; patches are simplified each on its own) and Overlaps(p, q). Symmetric, each list
-// ascending.
+// thin part never stand in for each other) and Overlaps(p, q), whatever patch each comes
+// from: at the hierarchy's later steps a patch's border DPs may stand in for its
+// neighbour's (each step mends its holes against the dense samples, so a gap between patches
+// is taken back). Kept within one patch, every patch kept DPs along its borders at every
+// level: the teapot stopped at three levels, its coarsest 39% of its finest. Symmetric, each
+// list ascending.
 std::vector<std::vector<uint32_t>> overlap_neighbours(const std::vector<DifferentialPoint>& dps);
 
 }  // namespace dp

@@ -130,8 +130,9 @@ TEST(DpHierarchy, AutomaticLevelsFollowTheRuleAndFitKeepsEachHoleFree) {
   }
 }
 
-TEST(DpHierarchy, PatchesStayHoleFreeAndApart) {
-  // The teapot's 32 patches at grid 24: levels never join DPs of two patches, and stay hole-free.
+TEST(DpHierarchy, PatchesJoinAcrossTheirBordersAndStayHoleFree) {
+  // The teapot's 32 patches at grid 24: past step 0 a DP's neighbours may come from another
+  // patch (so patches need not each keep their borders), and every level stays hole-free.
   const std::string bytes = read_test_model("teapot.bpt");
   BuildOptions options;
   options.grid = 24;
@@ -147,8 +148,10 @@ TEST(DpHierarchy, PatchesStayHoleFreeAndApart) {
     if (k > 0) EXPECT_LT(r.levels[k].dps.size(), r.levels[k - 1].dps.size());
   }
   const auto n = overlap_neighbours(r.levels[1].dps);
+  size_t across = 0;
   for (size_t p = 0; p < n.size(); ++p)
-    for (uint32_t q : n[p]) EXPECT_EQ(r.levels[1].dps[q].src.patch, r.levels[1].dps[p].src.patch);
+    for (uint32_t q : n[p]) across += r.levels[1].dps[q].src.patch != r.levels[1].dps[p].src.patch;
+  EXPECT_GT(across, 0u);
 }
 
 TEST(DpHierarchy, OneLevelIsTheFlatBuild) {
