@@ -9,7 +9,7 @@ ctest --test-dir build/native --output-on-failure -j2
 echo "== decoders and readers under AddressSanitizer + UBSan"
 cmake -S wasm -B build/native-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDP_SANITIZE=ON >/dev/null
 cmake --build build/native-asan --target dpcore_tests
-build/native-asan/dpcore_tests --gtest_brief=1 --gtest_filter='DpFile*:DpCodec*:MeshReader*:PatchReader*:LineSlices*'
+build/native-asan/dpcore_tests --gtest_brief=1 --gtest_filter='DpFile*:DpCodec*:MeshReader*:PatchReader*:LineSlices*:CornerPacking*'
 echo "== mesh and patch readers and the app's glTF path fuzzed, 2,000 inputs each (bench/fuzz_readers.sh)"
 bash bench/fuzz_readers.sh 2000
 echo "== node tests (WebAssembly core, CLI, server)"

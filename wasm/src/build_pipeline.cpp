@@ -291,8 +291,11 @@ bool build_mesh_in_tiles(MeshSoup& soup, const std::string& name, const BuildOpt
   MeshTileFacts facts;
   bool flip = false;
   const CheckSamples checks = [&](const SampleFilter& keep) { return dense_soup_samples(soup, flip, keep); };
+  // The soup's corners are packed before the stitch makes its union (tiled_step.h
+  // BeforeUnion) and stay packed: from there on only the dense samples read them.
   TileKept first = mesh_first_steps(soup, grid, kMeshTileMarginSpacings * spacing, mo, checks,
-      [&](size_t done, size_t total) { if (progress) progress("simplify_step_0", done, total); }, facts);
+      [&](size_t done, size_t total) { if (progress) progress("simplify_step_0", done, total); }, facts,
+      [&] { pack_soup_corners(soup); });
   flip = facts.flip;
   r.mesh_report.nonmanifold_faces = facts.nonmanifold_faces;
   note_repairs(soup, r.mesh_report);

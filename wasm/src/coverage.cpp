@@ -183,20 +183,20 @@ std::vector<OrientedPoint> dense_mesh_samples(const TriMesh& mesh, SampleSide si
 
 std::vector<OrientedPoint> dense_soup_samples(const MeshSoup& soup, bool flip, const SampleFilter& keep) {
   std::vector<OrientedPoint> out;
-  for (size_t t = 0; 3 * t < soup.corners.size(); ++t) {
+  for_each_triangle(soup, [&](const uint32_t* corner) {
     std::array<Vec3, 3> c;
     for (int k = 0; k < 3; ++k) {
-      const OpenMesh::Vec3d p = soup.points[soup.corners[3 * t + k]];
+      const OpenMesh::Vec3d p = soup.points[corner[k]];
       c[k] = Vec3(p[0], p[1], p[2]);
     }
     const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
-    if (!(n.norm() > 0.0)) continue;
+    if (!(n.norm() > 0.0)) return;
     const Vec3 unit = flip ? Vec3(-n.normalized()) : Vec3(n.normalized());
     for (const Vec3& w : dense_weights()) {
       const OrientedPoint y{w[0] * c[0] + w[1] * c[1] + w[2] * c[2], unit};
       if (!keep || keep(y)) out.push_back(y);
     }
-  }
+  });
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "byte_source.h"
+#include "corner_packing.h"
 #include "mesh_reader.h"
 
 namespace dp {
@@ -48,6 +49,9 @@ struct MeshSoup {
   SoupPoints points;
   std::vector<OpenMesh::Vec3f> colors;  // empty, or one per point with components in [0, 1]
   std::vector<uint32_t> corners;        // three point indices per triangle
+  // The corners packed (corner_packing.h, pack_soup_corners): `corners` is then empty, and
+  // for_each_triangle reads these.
+  std::vector<uint8_t> packed_corners;
   size_t degenerate = 0;                // polygons of fewer than three corners, dropped here
   std::vector<std::string> notes;       // reader remarks for the report
 
@@ -60,6 +64,18 @@ struct MeshSoup {
     for (size_t i = 2; i < n; ++i) corners.insert(corners.end(), {idx[0], idx[i - 1], idx[i]});
   }
 };
+
+// visit(const uint32_t* corner) for each triangle, from `corners` or, once packed, from
+// `packed_corners`.
+template <class Visit>
+void for_each_triangle(const MeshSoup& soup, Visit&& visit) {
+  if (soup.corners.empty()) return for_each_packed_triangle(soup.packed_corners, visit);
+  for (size_t t = 0; 3 * t + 2 < soup.corners.size(); ++t) visit(&soup.corners[3 * t]);
+}
+
+// Packs the corners and frees them, where packing takes less than three quarters of their
+// bytes (else it keeps them: nothing would be freed).
+void pack_soup_corners(MeshSoup& soup);
 
 // Corners given once per triangle (STL, unindexed arrays) or split at seams (glTF,
 // Draco): equal positions become one vertex of the soup, numbered in order of appearance.

@@ -214,7 +214,7 @@ double mesh_tile_ring(double delta, int steps) {
 
 TileKept mesh_first_steps(const MeshSoup& soup, const TileGrid& grid, double margin, const MeshTileOptions& options,
                           const CheckSamples& checks, const std::function<void(size_t done, size_t total)>& progress,
-                          MeshTileFacts& facts) {
+                          MeshTileFacts& facts, const BeforeUnion& before_union) {
   const double ring = mesh_tile_ring(options.delta, options.steps);
   const Vec3 centroid = area_centroid(soup);
   std::vector<std::vector<uint32_t>> faces = tile_faces(soup, grid, ring + margin);
@@ -251,7 +251,7 @@ TileKept mesh_first_steps(const MeshSoup& soup, const TileGrid& grid, double mar
     kept[t] = std::move(outcomes[t].kept);
   }
   std::vector<TileOutcome>().swap(outcomes);
-  TileKept out = stitch_tiles(grid, tile_ring(std::ldexp(options.delta, options.steps - 1)), kept, checks, facts.step);
+  TileKept out = stitch_tiles(grid, tile_ring(std::ldexp(options.delta, options.steps - 1)), kept, checks, facts.step, before_union);
   facts.flip = border_edges == 0 ? volume < 0.0 : volume < -0.5 * abs_volume;
   if (facts.flip)
     for (DifferentialPoint& d : out.dps) reverse(d);

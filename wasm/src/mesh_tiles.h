@@ -54,6 +54,6 @@ double mesh_tile_ring(double delta, int steps);
 // stitch runs before the orientation of the whole is known). progress(tiles done, tiles).
 TileKept mesh_first_steps(const MeshSoup& soup, const TileGrid& grid, double margin, const MeshTileOptions& options,
                           const CheckSamples& checks, const std::function<void(size_t done, size_t total)>& progress,
-                          MeshTileFacts& facts);
+                          MeshTileFacts& facts, const BeforeUnion& before_union = {});
 
 }  // namespace dp

@@ -66,7 +66,7 @@ std::vector<size_t> take_back(const std::vector<DifferentialPoint>& candidates,
 }  // namespace
 
 TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& kept, const CheckSamples& checks,
-                      TiledStepFacts& facts) {
+                      TiledStepFacts& facts, const BeforeUnion& before_union) {
   facts = TiledStepFacts{};
   // The union: each DP as the tile holding its centre decided. Each tile then keeps only its
   // candidates for mending (the ring DPs it kept that their own tile did not), so the DPs are
@@ -90,6 +90,7 @@ TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& 
     // Room for a few seams' worth of DPs taken back, so that they are merged in place below:
     // a second copy of the union, or room for every candidate, was a big model's peak.
     const size_t room = chosen.size() + chosen.size() / 64 + 64;
+    if (before_union) before_union();
     out.ids.reserve(room);
     out.dps.reserve(room);
     for (const auto& [id, at] : chosen) {

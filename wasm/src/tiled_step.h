@@ -41,11 +41,17 @@ struct TileKept {
   std::vector<DifferentialPoint> dps;
 };
 
+// Called by the stitch just before it makes its union, the one block of a big step's DPs (a
+// 10M-vertex mesh's first steps: 1.5M DPs, 219 MiB): a caller frees memory there (a soup
+// packs its corners, mesh_soup.h) so that the union takes its place, rather than growing the
+// heap past every tile's lists and the holes between them. `checks` must work after it.
+using BeforeUnion = std::function<void()>;
+
 // The step's DPs from what each tile (kept[t] for tile t) kept: the union of every DP as the
 // tile holding its centre decided, its seams mended against `checks` (none where empty).
 // Ascending by id. Consumes `kept`.
 TileKept stitch_tiles(const TileGrid& grid, double ring, std::vector<TileKept>& kept, const CheckSamples& checks,
-                      TiledStepFacts& facts);
+                      TiledStepFacts& facts, const BeforeUnion& before_union = {});
 
 // A level's holes, mended: every dense sample (`checks`, all of them) that the DPs at `kept`
 // (ascending) leave uncovered takes back, from the DPs of `dps` not kept, the nearest one that
