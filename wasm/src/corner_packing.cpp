@@ -24,23 +24,32 @@ void walk(const std::vector<uint32_t>& corners, Emit&& emit) {
   }
 }
 
-}  // namespace
-
-// Sized first, so the packed bytes are one exact block (growing by doubling would hold up to
-// twice them, beside the corners).
-std::vector<uint8_t> pack_corners(const std::vector<uint32_t>& corners) {
+size_t packed_size(const std::vector<uint32_t>& corners) {
   size_t n = 0;
   walk(corners, [&](uint8_t) { ++n; });
+  return n;
+}
+
+// One exact block (growing by doubling would hold up to twice the bytes, beside the corners).
+std::vector<uint8_t> pack(const std::vector<uint32_t>& corners, size_t n) {
   std::vector<uint8_t> out(n);
   size_t at = 0;
   walk(corners, [&](uint8_t b) { out[at++] = b; });
   return out;
 }
 
+}  // namespace
+
+std::vector<uint8_t> pack_corners(const std::vector<uint32_t>& corners) {
+  return pack(corners, packed_size(corners));
+}
+
+// Sized before anything is allocated: corners that do not pack would add their packed bytes
+// to the very peak this is meant to lower.
 void pack_soup_corners(MeshSoup& soup) {
-  std::vector<uint8_t> packed = pack_corners(soup.corners);
-  if (packed.empty() || 4 * packed.size() >= 3 * sizeof(uint32_t) * soup.corners.size()) return;
-  soup.packed_corners = std::move(packed);
+  const size_t n = packed_size(soup.corners);
+  if (n == 0 || 4 * n >= 3 * sizeof(uint32_t) * soup.corners.size()) return;
+  soup.packed_corners = pack(soup.corners, n);
   std::vector<uint32_t>().swap(soup.corners);
 }
 

@@ -1,8 +1,8 @@
 // A soup's corners packed once a big build needs their room for something else (the stitch's
 // union, tiled_step.h) and only reads them in order: a triangle's corner c as the LEB128
-// varint of zigzag(c − the previous triangle's first corner). A scan's or a generated mesh's faces come in an order that keeps
-// them near each other, so most deltas take a byte or two (under half of the 12 bytes a
-// triangle on a grid, corner_packing_test.cpp).
+// varint of zigzag(c − the previous triangle's first corner). A scan's or a generated mesh's
+// faces come in an order that keeps them near each other, so most deltas take a byte or two
+// (under half of the 12 bytes a triangle on a grid, corner_packing_test.cpp).
 #pragma once
 #include <cstdint>
 #include <vector>

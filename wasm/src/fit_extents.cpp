@@ -246,7 +246,6 @@ FitReport fit_extents(std::vector<DifferentialPoint>& dps, const std::vector<Ori
     dps[i] = bounds[i];
     report.used[i] = true;
   }
-  report.restored = restore.size();
   for (size_t i = 0; i < dps.size(); ++i) report.unused += !report.used[i];
   return report;
 }

@@ -12,7 +12,6 @@ struct FitReport {
   size_t uncovered = 0;   // pieces no DP covers (left as they were: holes before the fit)
   size_t unused = 0;      // DPs that received no piece (their rectangles become empty)
   size_t repaired = 0;    // check samples that lost their cover and were handed out again
-  size_t restored = 0;    // DPs given back their rectangle: the rounds left a sample of theirs uncovered
   std::vector<bool> used; // per DP: received at least one piece
 };
 
